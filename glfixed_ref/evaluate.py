@@ -130,6 +130,19 @@ def power_interval(lo: np.ndarray, hi: np.ndarray, y: np.ndarray | float) -> tup
     return plo * (1 - rel), phi * (1 + rel)
 
 
+def unit_error(error: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """How far (a length) unit(v) may move when v of ``length`` moves by at most ``error``.
+
+    Only the part of the move across v turns it: the angle θ has sin θ <= r = error / length
+    and θ < 90° while r < 1, so |Δ unit(v)| = 2 sin(θ/2) <= tan θ <= r / sqrt(1 - r²)
+    (docs/BOUNDS.md, "The interval").  Infinite where r >= 1 (the direction is lost).
+    error, length: broadcastable arrays.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = error / length
+        return np.where(r < 1, r / np.sqrt(np.maximum(1 - r * r, 0.0)), np.inf)
+
+
 #: Vertices that ``light_vertices`` evaluates at a time: its few dozen temporaries of this length
 #: stay small (a few MiB in float32), so memory beyond the inputs and outputs stays bounded.
 CHUNK = 65536
@@ -576,7 +589,9 @@ class _Bounds:
             h = half_vector(vp, v3, local_viewer)
             h_len = _norm(h)
             ndh = _dot(normal, _unit(h))
-            h_err = dot_err * (1 + 2 / np.maximum(h_len, 1e-300)) + 4 * OP_EPS * n_len
+            # h is off by VP_i's dir_err, unit(-V)'s 4 OP_EPS (a local viewer) and the sum's
+            # OP_EPS |h|; normalising it adds 4 OP_EPS, the dot with n 4 OP_EPS |n|.
+            h_err = n_len * (unit_error(dir_err + 4 * OP_EPS + OP_EPS * h_len, h_len) + 8 * OP_EPS)
             s_lo, s_hi = power_interval(np.maximum(ndh - h_err, 0), np.maximum(ndh + h_err, 0),
                                         mat.shininess)
             zero_pow = (mat.shininess == 0) & (ndh - h_err <= 0) & (ndv + dot_err > 0)

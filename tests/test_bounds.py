@@ -477,3 +477,24 @@ def test_power_bound_holds_a_log2_that_reduces_to_one_two() -> None:
             relative = abs(got / exact - 1)
             beyond_relative += relative > POW_EPS_EXP + POW_EPS_LOG * abs(y * math.log2(float(x)))
     assert beyond_relative > 0      # the case the absolute part is there for
+
+
+def test_unit_error_bounds_the_turn_of_a_moved_vector() -> None:
+    """|unit(v + d) - unit(v)| <= unit_error(|d|, |v|): worked by hand for |v| = 1, |d| = 0.6
+    (r / sqrt(1 - r²) = 0.6 / 0.8 = 0.75; the worst move, across v at the tangent, turns it by
+    2 sin(asin(0.6) / 2) = 0.632), and for 20,000 random moves up to the bound, a few near r = 1."""
+    from glfixed_ref.evaluate import unit_error
+
+    assert unit_error(np.array(0.6), np.array(1.0)) == pytest.approx(0.75, rel=1e-15)
+    assert unit_error(np.array(1.0), np.array(1.0)) == np.inf
+    rng = np.random.default_rng(9)
+    v = rng.normal(size=(20_000, 3)) * rng.choice([1e-3, 1.0, 2.0, 1e4], size=(20_000, 1))
+    length = np.linalg.norm(v, axis=1)
+    r = rng.choice([1e-7, 1e-3, 0.3, 0.9, 0.999], size=20_000)
+    d = rng.normal(size=(20_000, 3))
+    d *= (r * length * rng.uniform(0, 1, size=20_000) ** 0.1 / np.linalg.norm(d, axis=1))[:, None]
+    moved = v + d
+    turn = np.linalg.norm(moved / np.linalg.norm(moved, axis=1)[:, None] - v / length[:, None], axis=1)
+    assert np.all(turn <= unit_error(np.linalg.norm(d, axis=1), length) + 1e-15)   # float64 rounding of turn
+    tangent = 2 * np.sin(np.arcsin(0.6) / 2)
+    assert tangent == pytest.approx(0.632455532, rel=1e-9) and tangent < 0.75
