@@ -135,7 +135,9 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
 
     alternatives: the known deviations to test the colours against where the spec's colours
     fail: FLAT_UNSHADED (each vertex reports its own, not the provoking vertex's colour),
-    PIECE_FACING (a zero-area triangle of a split polygon takes the other face's colours).
+    PIECE_FACING (a zero-area triangle takes the other face's colours: a piece of a split quad,
+    or one kept by culling as a back face and lit as a front one; with FLAT_UNSHADED, each
+    vertex that face's own colour).
     Returns xfail when they explain every failing vertex, xpass when the flat one was
     distinguishable but the driver followed the spec.
     """
@@ -209,9 +211,12 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
                       "clipping made carry uninitialised colours)"] = clipped | _colour_fits(
                           got, [(records[j].unflat_lo, records[j].unflat_hi) for j in safe], missing=True)
         if PIECE_FACING in alternatives:
-            explained["a zero-area triangle of a split polygon takes the other face's colours"] = (
-                degenerate_rows(actual.feedback)
-                & _colour_fits(got, [(records[j].opposite_lo, records[j].opposite_hi) for j in safe], missing=False))
+            other_face = _colour_fits(got, [(records[j].opposite_lo, records[j].opposite_hi) for j in safe], missing=False)
+            if flat_alternative:     # both deviations at once: the other face's own colour
+                other_face |= _colour_fits(got, [(records[j].opposite_unflat_lo, records[j].opposite_unflat_hi)
+                                                 for j in safe], missing=False)
+            explained["a zero-area triangle takes the other face's colours"] = (
+                degenerate_rows(actual.feedback) & other_face)
         cover = np.zeros(len(gv), bool)
         for fits in explained.values():
             cover |= fits

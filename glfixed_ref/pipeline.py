@@ -111,7 +111,8 @@ class VertexRecord:
     droppable: GL may leave the vertex out (its polygon's area is within rounding of 0: GL may
         find it zero, or facing the way it culls).
     opposite_lo, opposite_hi: (4,) the other face's colour bounds, for a vertex of a polygon lit
-        two-sided (None otherwise).
+        two-sided (None otherwise); opposite_unflat_lo, opposite_unflat_hi: the bounds of its own
+        (not flatshaded) colour of that face (None also for a vertex that clipping made).
     """
 
     batch_vertex: int | None
@@ -126,6 +127,8 @@ class VertexRecord:
     droppable: bool = False
     opposite_lo: np.ndarray | None = None
     opposite_hi: np.ndarray | None = None
+    opposite_unflat_lo: np.ndarray | None = None
+    opposite_unflat_hi: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -451,6 +454,7 @@ class Pipeline:
         opposite = _face(attrs, not use_back) if two_sided else None
         ctx.feedback.primitive(prim.kind, window, attrs[:, 3], face[:, 0:4], reset=prim.reset)
         own_faces, own_either = _face(rows, use_back), _face(rows, either)
+        own_opposite = _face(rows, not use_back) if two_sided else None
         for k, source in enumerate(sources):
             reasons = int(lit.reasons[source]) if source is not None and lit is not None else 0
             unflat: tuple[np.ndarray | None, ...] = (None, None, None)
@@ -461,7 +465,11 @@ class Pipeline:
                                   reasons | (0 if convex else REASON_UNDEFINED), lit, source or 0, *unflat,
                                   droppable=droppable,
                                   opposite_lo=None if opposite is None else opposite[k, 8:12].copy(),
-                                  opposite_hi=None if opposite is None else opposite[k, 12:16].copy())
+                                  opposite_hi=None if opposite is None else opposite[k, 12:16].copy(),
+                                  opposite_unflat_lo=None if own_opposite is None or source is None
+                                  else own_opposite[source, 8:12].copy(),
+                                  opposite_unflat_hi=None if own_opposite is None or source is None
+                                  else own_opposite[source, 12:16].copy())
             self.records.append(record)
             self.feedback_sources.append(record)
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from conformance import catalogue, expectations
-from conformance.compare import compare_vertices
+from conformance.compare import FLAT_UNSHADED, compare_vertices
 from conformance.model import run_model
 from conformance.runner import RunConfig, run, select
 from conformance.scene import Case, decode, load_scene
@@ -262,3 +262,24 @@ def test_a_zero_area_piece_of_a_two_sided_quad_is_the_known_deviation(tmp_path: 
         observed = worker.run(scene, ("feedback",)).observation
     assert observed is not None
     assert compare_vertices(run_model(scene), observed).verdict == "fail"
+
+
+@pytest.mark.gl
+def test_a_zero_area_triangle_kept_by_front_culling_is_the_known_deviation(tmp_path: Path) -> None:
+    """Under GL_FLAT, two-sided lighting and glCullFace(GL_FRONT), llvmpipe keeps a zero-area
+    triangle (§3.5.1: a zero sign is back facing) but returns it lit with the front colours, each
+    vertex its own (random scene 24501's triangles, ``--dense``).  The case is the two known
+    deviations at once; without them (no alternatives), and with the flat one alone, a failure."""
+    case = load_scene(ROOT / "tests" / "data" / "zero-area-triangle-flat-cull-front.json")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    assert record["layers"]["vertices"]["verdict"] == "xfail", record["reason"]
+    assert "zero-area triangle takes the other face's colours" in record["layers"]["vertices"]["reason"]
+    assert record["layers"]["pixels"]["verdict"] in ("pass", "ambiguous")
+    scene = decode(case.scene, case.id)
+    with Worker("osmesa-llvmpipe") as worker:
+        observed = worker.run(scene, ("feedback",)).observation
+    assert observed is not None
+    model = run_model(scene)
+    assert compare_vertices(model, observed).verdict == "fail"
+    assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
