@@ -10,6 +10,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -36,11 +37,37 @@ WHOLE_CATALOGUE_PIXELS = 1_000_000
 _PIXELS: dict[str, dict[str, Any]] = {}
 
 
+# The lighting bound's figures (docs/BOUNDS.md, "Measured"): each test of test_bounds.py that
+# checks random states reports what it saw (user property "bound-figures"), summed here.
+_BOUNDS: dict[str, Any] = {"float64": 0.0, "float32": 0.0, "width": 0.0, "width_ulps": [], "examples": 0,
+                           "vertices": 0}
+
+
 def pytest_runtest_logreport(report: pytest.TestReport) -> None:
     for name, value in report.user_properties:
+        if name == "bound-figures" and report.when == "teardown":
+            for key in ("float64", "float32", "width"):
+                _BOUNDS[key] = max(_BOUNDS[key], value[key])
+            _BOUNDS["width_ulps"] += value["width_ulps"]
+            _BOUNDS["examples"] += value["examples"]
+            _BOUNDS["vertices"] += value["vertices"]
         if name != "pixels" or report.when != "call" or not value["judged"]:
             continue
         add_pixel_counts(_PIXELS.setdefault(value["backend"], asdict(PixelCounts())), value["counts"])
+
+
+def _bound_figures() -> str | None:
+    """The lighting bound's figures as one line, None where no test reported them."""
+    widths = np.array(_BOUNDS["width_ulps"])
+    if not _BOUNDS["examples"] or not len(widths):
+        return None
+    lsb = 255.0
+    return (f"{_BOUNDS['examples']} faces checked, {len(widths)} of their {_BOUNDS['vertices']} vertices with no "
+            f"reason: largest error "
+            f"against mpmath float64 {_BOUNDS['float64']:.2g} ({_BOUNDS['float64'] * lsb:.2g} LSB), float32 "
+            f"{_BOUNDS['float32']:.2g} ({_BOUNDS['float32'] * lsb:.2g} LSB); widest bound {_BOUNDS['width']:.2g} "
+            f"({_BOUNDS['width'] * lsb:.2g} LSB); width in float32 ulps of 1 + magnitude: median "
+            f"{np.median(widths):.3g}, 99th percentile {np.percentile(widths, 99):.3g}, largest {widths.max():.3g}")
 
 
 def _pixel_verdicts() -> list[tuple[str, bool]]:
@@ -63,6 +90,10 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
 
 
 def pytest_terminal_summary(terminalreporter: Any) -> None:
+    figures = _bound_figures()
+    if figures:
+        terminalreporter.section("lighting bound figures (tests/test_bounds.py random states)")
+        terminalreporter.write_line(figures)
     lines = _pixel_verdicts()
     if lines:
         terminalreporter.section("pixel figures (not hard/, no known deviation, defined by the spec)")

@@ -23,7 +23,7 @@ in ``tests/bounds_regressions.py`` and run on every test run.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from typing import Callable, Iterator
 
 import mpmath
@@ -100,17 +100,30 @@ def exact(scene: Scene, material: Material, normals: np.ndarray, k: int,
 
 @dataclass
 class Observed:
-    """The largest errors seen against the exact value on vertices with no REASON (colour units)."""
+    """What one test saw on vertices with no REASON: the largest errors against the exact value
+    and the widest bound (colour units), each such vertex's widest channel in float32 ulps of
+    ``1 + magnitude``, and how many faces (examples) and vertices were checked.  ``report_figures`` hands it
+    to conftest.py, which sums the tests' figures (over every xdist worker) and prints them."""
 
     float64: float = 0.0
     float32: float = 0.0
     width: float = 0.0
-    width_ulps: float = 0.0
+    width_ulps: list[float] = field(default_factory=list)
     examples: int = 0
-    flags: dict[int, int] = field(default_factory=dict)
+    vertices: int = 0
 
 
 OBSERVED = Observed()
+
+
+@pytest.fixture(autouse=True)
+def report_figures(request: pytest.FixtureRequest) -> Iterator[None]:
+    """Start each test with an empty OBSERVED; after it, attach it to the test's report."""
+    global OBSERVED
+    OBSERVED = Observed()
+    yield
+    if OBSERVED.examples:
+        request.node.user_properties.append(("bound-figures", asdict(OBSERVED)))
 
 
 def check_scene(scene: Scene) -> None:
@@ -133,7 +146,7 @@ def check_scene(scene: Scene) -> None:
         OBSERVED.examples += 1
         for k in range(len(scene.vertices)):
             reasons = int(lit64.reasons[k])
-            OBSERVED.flags[reasons] = OBSERVED.flags.get(reasons, 0) + 1
+            OBSERVED.vertices += 1
             if reasons & REASON_UNDEFINED:
                 continue
             for zero_pow_zero in (1, 0):
@@ -153,7 +166,7 @@ def check_scene(scene: Scene) -> None:
                 OBSERVED.float64 = max(OBSERVED.float64, float(np.abs(colours(lit64)[k] - exact_values).max()))
                 OBSERVED.float32 = max(OBSERVED.float32, float(np.abs(colours(lit32)[k] - exact_values).max()))
                 OBSERVED.width = max(OBSERVED.width, float(width.max()))
-                OBSERVED.width_ulps = max(OBSERVED.width_ulps, float((width / (U32 * (1 + magnitude))).max()))
+                OBSERVED.width_ulps.append(float((width / (U32 * (1 + magnitude))).max()))
 
 
 def _explain(name: str, value: np.ndarray, lo: np.ndarray, hi: np.ndarray, outside: np.ndarray,
@@ -278,7 +291,9 @@ def scenes(draw: st.DrawFn) -> Scene:
 
 
 FAST = settings(max_examples=FAST_EXAMPLES, derandomize=True, deadline=None, database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+                # report_figures is function-scoped on purpose: it collects over all of a test's examples.
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
+                                       HealthCheck.function_scoped_fixture])
 #: The slow run in SLOW_SHARDS tests of fixed seeds, so ``pytest -m slow -n 2`` uses both cores.
 SLOW_SHARDS = 4
 SLOW = settings(FAST, max_examples=SLOW_EXAMPLES // SLOW_SHARDS, derandomize=False)
