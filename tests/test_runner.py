@@ -14,7 +14,8 @@ import pytest
 
 from conformance import catalogue, expectations
 from conformance.compare import FLAT_UNSHADED, compare_vertices
-from conformance.model import run_model
+from conformance.model import ModelRun, run_model
+from conformance.observation import Observation
 from conformance.runner import RunConfig, run, select
 from conformance.scene import Case, decode, load_scene
 from conformance.worker import Worker
@@ -244,33 +245,11 @@ def test_slivers_llvmpipe_culls_otherwise_than_the_model_pass(tmp_path: Path) ->
     assert record["layers"]["pixels"]["verdict"] == "pass", record["reason"]
 
 
-@pytest.mark.gl
-def test_a_zero_area_piece_of_a_two_sided_quad_is_the_known_deviation(tmp_path: Path) -> None:
-    """A sphere's pole drawn as a quad strip with the pole repeated (quads a, P, P, b) under
-    two-sided lighting: llvmpipe returns the zero-area triangle of each quad with the back
-    colours (each triangle of its split taking the facing of its own area, where §2.14.1 gives
-    the quad one facing).  compare_vertices tests that exactly: the case is the known deviation,
-    and without it (no alternatives) a failure."""
-    case = load_scene(ROOT / "tests" / "data" / "pole-quad-strip-two-sided.json")
-    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
-    (record,) = results["cases"]
-    assert record["layers"]["vertices"]["verdict"] == "xfail", record["reason"]
-    assert "zero-area triangle" in record["layers"]["vertices"]["reason"]
-    assert record["layers"]["pixels"]["verdict"] in ("pass", "ambiguous")
-    scene = decode(case.scene, case.id)
-    with Worker("osmesa-llvmpipe") as worker:
-        observed = worker.run(scene, ("feedback",)).observation
-    assert observed is not None
-    assert compare_vertices(run_model(scene), observed).verdict == "fail"
-
-
-@pytest.mark.gl
-def test_a_zero_area_triangle_kept_by_front_culling_is_the_known_deviation(tmp_path: Path) -> None:
-    """Under GL_FLAT, two-sided lighting and glCullFace(GL_FRONT), llvmpipe keeps a zero-area
-    triangle (§3.5.1: a zero sign is back facing) but returns it lit with the front colours, each
-    vertex its own (random scene 24501's triangles, ``--dense``).  The case is the two known
-    deviations at once; without them (no alternatives), and with the flat one alone, a failure."""
-    case = load_scene(ROOT / "tests" / "data" / "zero-area-triangle-flat-cull-front.json")
+def _zero_area_deviation(tmp_path: Path, name: str) -> tuple[ModelRun, Observation]:
+    """Run tests/data/``name``.json on llvmpipe through the runner, check that its vertex layer is
+    the known deviation of a zero-area triangle (and its pixels hold), and return the model's run
+    and GL's feedback of it, to compare without the alternatives."""
+    case = load_scene(ROOT / "tests" / "data" / f"{name}.json")
     results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
     (record,) = results["cases"]
     assert record["layers"]["vertices"]["verdict"] == "xfail", record["reason"]
@@ -280,6 +259,26 @@ def test_a_zero_area_triangle_kept_by_front_culling_is_the_known_deviation(tmp_p
     with Worker("osmesa-llvmpipe") as worker:
         observed = worker.run(scene, ("feedback",)).observation
     assert observed is not None
-    model = run_model(scene)
+    return run_model(scene), observed
+
+
+@pytest.mark.gl
+def test_a_zero_area_piece_of_a_two_sided_quad_is_the_known_deviation(tmp_path: Path) -> None:
+    """A sphere's pole drawn as a quad strip with the pole repeated (quads a, P, P, b) under
+    two-sided lighting: llvmpipe returns the zero-area triangle of each quad with the back
+    colours (each triangle of its split taking the facing of its own area, where §2.14.1 gives
+    the quad one facing).  compare_vertices tests that exactly: the case is the known deviation,
+    and without it (no alternatives) a failure."""
+    model, observed = _zero_area_deviation(tmp_path, "pole-quad-strip-two-sided")
+    assert compare_vertices(model, observed).verdict == "fail"
+
+
+@pytest.mark.gl
+def test_a_zero_area_triangle_kept_by_front_culling_is_the_known_deviation(tmp_path: Path) -> None:
+    """Under GL_FLAT, two-sided lighting and glCullFace(GL_FRONT), llvmpipe keeps a zero-area
+    triangle (§3.5.1: a zero sign is back facing) but returns it lit with the front colours, each
+    vertex its own (random scene 24501's triangles, ``--dense``).  The case is the two known
+    deviations at once; without them (no alternatives), and with the flat one alone, a failure."""
+    model, observed = _zero_area_deviation(tmp_path, "zero-area-triangle-flat-cull-front")
     assert compare_vertices(model, observed).verdict == "fail"
     assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
