@@ -585,19 +585,25 @@ class _Bounds:
 
         pieces = [(factor_lo, factor_hi, mat.ambient * uni.ambient, False),
                   (factor_lo * diff_lo, factor_hi * diff_hi, mat.diffuse * uni.diffuse, False)]
-        if prog.specular:
-            h = half_vector(vp, v3, local_viewer)
-            h_len = _norm(h)
+        h = half_vector(vp, v3, local_viewer)
+        h_len = _norm(h)
+        # A black s_cli leaves the specular term 0 (the plan drops it), but an implementation that
+        # computes it anyway divides by |h| = 0 or overflows (n.ĥ)^s past 2^32 (a long normal, no
+        # GL_NORMALIZE) and multiplies the inf or NaN by 0: the spec does not define that result
+        # either (§2.1.1), so such vertices are tested below as if the term were kept, black.
+        with np.errstate(over="ignore"):
+            may_overflow = np.power(n_len * (1 + 2.0**-10), mat.shininess) > 2.0**32
+        if prog.specular or np.any(~(h_len > dir_err + 8 * OP_EPS) | may_overflow):
             ndh = _dot(normal, _unit(h))
             # h is off by VP_i's dir_err, unit(-V)'s 4 OP_EPS (a local viewer) and the sum's
             # OP_EPS |h|; normalising it adds 4 OP_EPS, the dot with n 4 OP_EPS |n|.
             h_err = n_len * (unit_error(dir_err + 4 * OP_EPS + OP_EPS * h_len, h_len) + 8 * OP_EPS)
             s_lo, s_hi = power_interval(np.maximum(ndh - h_err, 0), np.maximum(ndh + h_err, 0),
                                         mat.shininess)
-            zero_pow = (mat.shininess == 0) & (ndh - h_err <= 0) & (ndv + dot_err > 0)
-            reasons[zero_pow] |= REASON_ZERO_POW
-            switch = np.abs(ndv) <= dot_err
-            reasons[switch] |= REASON_SPECULAR_SWITCH
+            if prog.specular:   # (a black term is 0 either side of a switch or a 0^0)
+                zero_pow = (mat.shininess == 0) & (ndh - h_err <= 0) & (ndv + dot_err > 0)
+                reasons[zero_pow] |= REASON_ZERO_POW
+                reasons[np.abs(ndv) <= dot_err] |= REASON_SPECULAR_SWITCH
             f_lo = np.where(ndv - dot_err > 0, 1.0, 0.0)
             f_hi = np.where(ndv + dot_err > 0, 1.0, 0.0)
             # |h| within rounding of 0 (VP opposite the eye direction): an implementation may
@@ -611,8 +617,9 @@ class _Bounds:
             undefined |= ~(s_hi <= 2.0**32) & (f_hi > 0)
             s_lo = np.where(f_hi > 0, np.nan_to_num(s_lo), 0.0)
             s_hi = np.where(f_hi > 0, np.nan_to_num(s_hi, nan=1.0), 0.0)
-            pieces.append((factor_lo * f_lo * s_lo, factor_hi * f_hi * s_hi,
-                           mat.specular * uni.specular, separate))
+            if prog.specular:
+                pieces.append((factor_lo * f_lo * s_lo, factor_hi * f_hi * s_hi,
+                               mat.specular * uni.specular, separate))
         for lo, hi, color, to_secondary in pieces:
             a = lo[:, None] * color
             b = hi[:, None] * color

@@ -392,6 +392,22 @@ def test_cutoff_90_exponent_0_behind_the_spot_is_zero_pow_zero() -> None:
     assert lo[0, 0] <= 0.0 and hi[0, 0] >= 0.5
 
 
+def test_a_black_specular_light_still_overflows_a_long_normal() -> None:
+    """Light 7's defaults (directional along z, black colours) over a normal 1000 long (no
+    GL_NORMALIZE) at shininess 128: the equation's specular term is 0 * (n.ĥ)^128, but float32
+    makes (n.ĥ)^128 = 1000^128 inf, and inf * 0 is NaN (llvmpipe draws such a vertex white: random
+    scene 25521).  Past §2.1.1's 2^32 the result is unspecified, so the vertex is UNDEFINED; with a
+    unit normal, or the term out of reach (n.VP < 0, f = 0), it is not, and has no other reason."""
+    scene = one_light(Light.default(7), [[0.0, 0.0, 0.0, 1.0]] * 3,
+                      [[0.0, 600.0, 800.0], [0.0, 0.6, 0.8], [0.0, 600.0, -800.0]], shininess=128.0)
+    scene.front.emission = np.array([0.25, 0.25, 0.25, 1.0])
+    lit = evaluate(scene, scene.front, scene.normals, np.float64)
+    assert lit.reasons.tolist() == [REASON_UNDEFINED, 0, 0]
+    assert lit.primary_lo[0, :3].tolist() == [0.0] * 3 and lit.primary_hi[0, :3].tolist() == [1.0] * 3
+    assert lit.primary[1:, :3].tolist() == [[0.25] * 3] * 2     # e_cm only: the light is black
+    check_scene(scene)
+
+
 @pytest.mark.parametrize("target", [0.0, 1.0])
 def test_clamping_edges(target: float) -> None:
     """The sum exactly at a clamping edge (0 or 1), and 1 ulp either side of it: emission

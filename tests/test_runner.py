@@ -282,3 +282,16 @@ def test_a_zero_area_triangle_kept_by_front_culling_is_the_known_deviation(tmp_p
     model, observed = _zero_area_deviation(tmp_path, "zero-area-triangle-flat-cull-front")
     assert compare_vertices(model, observed).verdict == "fail"
     assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
+
+
+@pytest.mark.gl
+def test_a_black_specular_term_that_overflows_is_undefined(tmp_path: Path) -> None:
+    """A black light (GL_LIGHT7's defaults), shininess 128 and a normal 1000 long: llvmpipe
+    computes the zero specular term as inf * 0 = NaN and fills the triangle white.  The model
+    flags the vertex UNDEFINED (past §2.1.1's 2^32), so its pixels are possible, not outside."""
+    case = load_scene(ROOT / "tests" / "data" / "black-specular-long-normal.json")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    assert record["layers"]["vertices"]["verdict"] == "undefined", record["reason"]
+    assert record["layers"]["pixels"]["verdict"] in ("pass", "ambiguous"), record["reason"]
+    assert record["pixels"]["outside"] == 0 and record["pixels"]["wide"] > 300
