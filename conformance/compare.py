@@ -296,7 +296,7 @@ def _best_fit(gl: np.ndarray, mv: np.ndarray, lo: np.ndarray, hi: np.ndarray, mo
     best, best_key = None, None
     for j in candidates:
         start, end = model_rows[j][1], model_rows[j][2]
-        fit = _fit(gl, mv[start:end], polygon)
+        fit = _fit(gl, mv[start:end], lo[start:end], hi[start:end], polygon)
         if fit is None:
             continue
         at = fit[1] == _AT_VERTEX
@@ -338,16 +338,22 @@ def with_repeats(items: Sequence[FeedbackItem], covered: np.ndarray) -> np.ndarr
     return covered
 
 
-def _fit(gl: np.ndarray, model: np.ndarray, polygon: bool) -> tuple[np.ndarray, np.ndarray] | None:
-    """How GL vertices (k, 7) fit a model item's vertices (n, 7), or None if one does not."""
+def _fit(gl: np.ndarray, model: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+         polygon: bool) -> tuple[np.ndarray, np.ndarray] | None:
+    """How GL vertices (k, 7) fit a model item's vertices (n, 7), whose colour ranges are lo, hi
+    (n, 4), or None if one does not."""
     dxy = np.abs(gl[:, None, :2] - model[None, :, :2]).max(axis=2)
     dz = np.abs(gl[:, None, 2] - model[None, :, 2])
     near = (dxy <= POSITION_TOLERANCE) & (dz <= DEPTH_TOLERANCE)
-    # The nearest of the model's vertices within tolerance, to 1/1000 px, and of those the one
-    # nearest in colour (a clipped sliver has vertices closer together than the tolerance).
-    color = np.abs(gl[:, None, 3:] - model[None, :, 3:]).max(axis=2)
-    rank = np.where(near, np.floor(dxy * 1000) + np.minimum(color, 0.999), np.inf)
-    rows = rank.argmin(axis=1)
+    # The nearest of the model's vertices within tolerance, to 1/1000 px; of those the one whose
+    # colour range GL's colour is nearest (0 inside it), then the one nearest in colour: a vertex
+    # repeated with other normals (a zero-area triangle lit two-sided), a clipped sliver's
+    # vertices closer together than the tolerance.
+    got = gl[:, None, 3:]
+    beyond = np.maximum(np.maximum(lo[None] - got, got - hi[None]), 0).max(axis=2)
+    color = np.abs(got - model[None, :, 3:]).max(axis=2)
+    position = np.where(near, np.floor(dxy * 1000), np.inf)
+    rows = np.lexsort((color, np.nan_to_num(beyond, nan=np.inf), position), axis=-1)[:, 0]
     how = np.where(near.any(axis=1), _AT_VERTEX, _NONE)
     if polygon:
         for k in np.flatnonzero(how == _NONE):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.compare import POSITION_TOLERANCE, with_repeats
+from conformance.compare import _AT_VERTEX, POSITION_TOLERANCE, _match_items, _vertices, with_repeats
 from conformance.observation import FeedbackItem
 
 
@@ -29,3 +29,18 @@ def test_the_corners_of_a_triangle_smaller_than_the_tolerance_come_back_together
     assert with_repeats(tiny, np.array([True, False, False])).tolist() == [True, True, True]
     small = [_polygon((7, 7), (7 + 3 * POSITION_TOLERANCE, 7), (7, 7 + d))]
     assert with_repeats(small, np.array([True, False, False])).tolist() == [True, False, True]
+
+
+def test_a_repeated_vertex_is_matched_by_its_colour_range() -> None:
+    """A zero-area triangle (a, P, P) lit two-sided, each copy of P with its own normal: GL
+    returns both copies at one position, lit with the back colours, far from both predicted
+    (front) colours.  Each GL copy goes to the model copy whose colour range holds it, not to the
+    one whose prediction is nearer (random scene 26031, ``--dense --changes --edges``)."""
+    model = [FeedbackItem("polygon", np.array([(0, 0, 0.5, 0.45, 1, 1, 1), (5, 9, 0.5, 1.0, 1, 1, 1),
+                                               (5, 9, 0.5, 0.96, 1, 1, 1)], np.float64))]
+    gl = [FeedbackItem("polygon", np.array([(0, 0, 0.5, 0.45, 1, 1, 1), (5, 9, 0.5, 0.19, 0.66, 1, 1),
+                                            (5, 9, 0.5, 0.59, 1, 1, 1)], np.float64))]
+    lo = np.array([[0.45, 1, 1, 1], [0.19, 0.66, 1, 1], [0.59, 1, 1, 1]])
+    hi = np.array([[0.45, 1, 1, 1], [1.0, 1, 1, 1], [0.96, 1, 1, 1]])
+    match, kind = _match_items(model, gl, _vertices(model), lo, hi)
+    assert match.tolist() == [0, 1, 2] and np.all(kind == _AT_VERTEX)
