@@ -143,6 +143,15 @@ def unit_error(error: np.ndarray, length: np.ndarray) -> np.ndarray:
         return np.where(r < 1, r / np.sqrt(np.maximum(1 - r * r, 0.0)), np.inf)
 
 
+def _black_specular_undefined(h_len: np.ndarray, dir_err: np.ndarray, n_len: np.ndarray,
+                              shininess: np.ndarray) -> bool:
+    """Whether a black specular term may still be undefined at some vertex (all (N,)): |h|
+    within rounding of 0, or (n.ĥ)^s possibly past 2^32 (|n| (1 + 2^-10) bounds n.ĥ)."""
+    with np.errstate(over="ignore"):
+        return bool(np.any(~(h_len > dir_err + 8 * OP_EPS)
+                           | (np.power(n_len * (1 + 2.0**-10), shininess) > 2.0**32)))
+
+
 #: Vertices that ``light_vertices`` evaluates at a time: its few dozen temporaries of this length
 #: stay small (a few MiB in float32), so memory beyond the inputs and outputs stays bounded.
 CHUNK = 65536
@@ -591,9 +600,7 @@ class _Bounds:
         # computes it anyway divides by |h| = 0 or overflows (n.ĥ)^s past 2^32 (a long normal, no
         # GL_NORMALIZE) and multiplies the inf or NaN by 0: the spec does not define that result
         # either (§2.1.1), so such vertices are tested below as if the term were kept, black.
-        with np.errstate(over="ignore"):
-            may_overflow = np.power(n_len * (1 + 2.0**-10), mat.shininess) > 2.0**32
-        if prog.specular or np.any(~(h_len > dir_err + 8 * OP_EPS) | may_overflow):
+        if prog.specular or _black_specular_undefined(h_len, dir_err, n_len, mat.shininess):
             ndh = _dot(normal, _unit(h))
             # h is off by VP_i's dir_err, unit(-V)'s 4 OP_EPS (a local viewer) and the sum's
             # OP_EPS |h|; normalising it adds 4 OP_EPS, the dot with n 4 OP_EPS |n|.
