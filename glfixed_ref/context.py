@@ -22,9 +22,9 @@ from .attrib import AttribStack
 from .errors import GLError, enum_name, invalid_enum, invalid_operation, invalid_value
 from .feedback import FEEDBACK_TYPES, FeedbackBuffer
 from .fragment import DESTINATION_FACTORS, LOGIC_OPS, SOURCE_FACTORS
-from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline
+from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, Vertices, material_rows
 from .raster import Framebuffer, Rasterizer, rasterizer_of
-from .state import (COLOR_MATERIAL_MODES, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
+from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
                     LIGHT_SCALARS, MATERIAL_COLORS, MATERIAL_FACES, MATERIAL_SIZES, QUERY_FACES,
                     ColorMaterial, Light, LightModel, Material, check_light, integer_to_float)
 from .assembly import PRIMITIVE_MODES
@@ -289,7 +289,7 @@ class Context:
         self.logic_op = enums.GL_COPY
         self.polygon_offset = (0.0, 0.0)
         self.client_enabled: set[int] = set()
-        self.arrays: dict[int, tuple[int, int, np.ndarray]] = {}   # array -> (size, type, data)
+        self.arrays: dict[int, ClientArray] = {}
         self.render_mode = enums.GL_RENDER
         self.feedback: FeedbackBuffer | None = None
         self.framebuffer = Framebuffer(self.width, self.height, rasterizer_of(rasterizer))
@@ -702,14 +702,14 @@ class Context:
             raise invalid_enum(function, "type", gl_type)
         if stride < 0:
             raise invalid_value(function, f"stride {stride} < 0")
-        raw = np.ascontiguousarray(np.asarray(data).reshape(-1).astype(ARRAY_TYPES[int(gl_type)]))
-        item = raw.itemsize
-        step = stride // item if stride else size
-        if stride % item:
+        dtype = np.dtype(ARRAY_TYPES[int(gl_type)])
+        if stride % dtype.itemsize:
             raise invalid_value(function, f"stride {stride} is not a multiple of the type's size")
-        count = (raw.size - size) // step + 1 if raw.size >= size else 0
-        rows = np.stack([raw[i * step:i * step + size] for i in range(count)]) if count else np.empty((0, size))
-        self.arrays[array] = (size, int(gl_type), rows)
+        # GL reads the array's memory when it draws (§2.8): an ndarray of the type is kept by
+        # reference, as PyOpenGL passes its memory; anything else is converted now, as PyOpenGL
+        # converts a list or an array of another type to a buffer of its own.
+        held = data if isinstance(data, np.ndarray) and data.dtype == dtype else np.asarray(data).astype(dtype)
+        self.arrays[array] = ClientArray(size, int(gl_type), stride // dtype.itemsize or size, held)
 
     @_entry()
     def glVertexPointer(self, size: int, type: int, stride: int, pointer: Any) -> None:
@@ -726,20 +726,26 @@ class Context:
         self._pointer("glColorPointer", enums.GL_COLOR_ARRAY, int(size), type, int(stride), pointer,
                       (3, 4), tuple(ARRAY_TYPES))
 
+    def _enabled_arrays(self) -> dict[int, ClientArray]:
+        """The client arrays that a draw reads: enabled and given a pointer."""
+        return {array: self.arrays[array] for array in CLIENT_ARRAYS
+                if array in self.client_enabled and array in self.arrays}
+
     def _array_element(self, i: int) -> None:
         """What glArrayElement(i) does (§2.8): set the enabled arrays' current values, then a vertex."""
-        if enums.GL_NORMAL_ARRAY in self.client_enabled and enums.GL_NORMAL_ARRAY in self.arrays:
-            _, gl_type, rows = self.arrays[enums.GL_NORMAL_ARRAY]
-            self.current_normal = _normalized(rows[i], gl_type)
-        if enums.GL_COLOR_ARRAY in self.client_enabled and enums.GL_COLOR_ARRAY in self.arrays:
-            size, gl_type, rows = self.arrays[enums.GL_COLOR_ARRAY]
-            rgba = _normalized(rows[i], gl_type)
-            self.current_color = np.append(rgba, 1.0) if size == 3 else rgba
+        arrays = self._enabled_arrays()
+        if enums.GL_NORMAL_ARRAY in arrays:
+            normal = arrays[enums.GL_NORMAL_ARRAY]
+            self.current_normal = _normalized(normal.rows()[i], normal.gl_type)
+        if enums.GL_COLOR_ARRAY in arrays:
+            color = arrays[enums.GL_COLOR_ARRAY]
+            rgba = _normalized(color.rows()[i], color.gl_type)
+            self.current_color = np.append(rgba, 1.0) if color.size == 3 else rgba
             self._track_color()
-        if enums.GL_VERTEX_ARRAY in self.client_enabled and enums.GL_VERTEX_ARRAY in self.arrays:
-            size, _, rows = self.arrays[enums.GL_VERTEX_ARRAY]
+        if enums.GL_VERTEX_ARRAY in arrays:
+            vertex = arrays[enums.GL_VERTEX_ARRAY]
             position = np.array([0.0, 0.0, 0.0, 1.0])
-            position[:size] = rows[i]
+            position[:vertex.size] = vertex.rows()[i]
             if self._batch is not None:      # outside glBegin/glEnd a vertex does nothing (§2.6.3)
                 self._batch.add(position, self.current_normal, self.current_color, self.materials,
                                 self.unspecified & ~self._array_values())
@@ -747,7 +753,7 @@ class Context:
     def _array_values(self) -> int:
         """The UNSPECIFIED_* bits of the current values that enabled arrays supply."""
         supplied = {enums.GL_COLOR_ARRAY: UNSPECIFIED_COLOR, enums.GL_NORMAL_ARRAY: UNSPECIFIED_NORMAL}
-        return sum(bit for array, bit in supplied.items() if array in self.client_enabled and array in self.arrays)
+        return sum(supplied.get(array, 0) for array in self._enabled_arrays())
 
     @_entry(inside_begin=True)
     def glArrayElement(self, i: int) -> None:
@@ -758,38 +764,61 @@ class Context:
         negative one).  An i outside an enabled array's elements reads memory the arrays do not
         hold, which GL leaves undefined; the model refuses it as glDrawArrays does past the end."""
         i = int(i)
-        for array in self.client_enabled & set(self.arrays):
-            rows = self.arrays[array][2]
-            if not 0 <= i < len(rows):
-                raise invalid_value("glArrayElement", f"index {i} outside an array of {len(rows)} "
+        for array in self._enabled_arrays().values():
+            if not 0 <= i < array.count():
+                raise invalid_value("glArrayElement", f"index {i} outside an array of {array.count()} "
                                                       f"elements (GL would read out of bounds)")
         self.unspecified &= ~self._array_values()
         self._array_element(i)
 
+    def _array_vertices(self, indices: np.ndarray) -> Vertices:
+        """The vertices that glArrayElement of each of ``indices`` (M,) in turn makes (§2.8), all
+        at once: each enabled array's elements, the current values for the others, and each
+        face's material, with the parameters that colour material tracks (§2.14.3) taken from
+        each vertex's colour where a colour array supplies it.  GL_VERTEX_ARRAY is enabled."""
+        arrays = self._enabled_arrays()
+        count = len(indices)
+        vertex = arrays[enums.GL_VERTEX_ARRAY]
+        positions = np.zeros((count, 4))
+        positions[:, 3] = 1.0
+        positions[:, :vertex.size] = vertex.rows()[indices]
+        normals = np.broadcast_to(self.current_normal, (count, 3))
+        if enums.GL_NORMAL_ARRAY in arrays:
+            normal = arrays[enums.GL_NORMAL_ARRAY]
+            normals = _normalized(normal.rows()[indices], normal.gl_type)
+        colors = np.broadcast_to(self.current_color, (count, 4))
+        tracked: tuple[int, ...] = ()      # without a colour array, the materials track the current colour
+        if enums.GL_COLOR_ARRAY in arrays:
+            color = arrays[enums.GL_COLOR_ARRAY]
+            colors = np.ones((count, 4))
+            colors[:, :color.size] = _normalized(color.rows()[indices], color.gl_type)
+            if self.is_on(enums.GL_COLOR_MATERIAL):
+                tracked = self.color_material.faces()
+        front, back = (material_rows(self.materials[face], count, colors if face in tracked else None,
+                                     self.color_material.mode) for face in (0, 1))
+        unspecified = np.full(count, self.unspecified & ~self._array_values(), np.int64)
+        return Vertices(positions, np.array(normals, np.float64), np.array(colors, np.float64), front, back,
+                        unspecified)
+
     def _draw(self, function: str, mode: int, indices: np.ndarray, elements: bool = False) -> None:
         if int(mode) not in PRIMITIVE_MODES:
             raise invalid_enum(function, "mode", mode)
-        for array in self.client_enabled & set(self.arrays):
-            rows = self.arrays[array][2]
-            if indices.size and int(indices.max()) >= len(rows):
+        arrays = self._enabled_arrays()
+        for array in arrays.values():
+            if indices.size and int(indices.max()) >= array.count():
                 raise invalid_value(function, f"index {int(indices.max())} past the end of an array "
-                                              f"of {len(rows)} elements (GL would read out of bounds)")
+                                              f"of {array.count()} elements (GL would read out of bounds)")
             if indices.size and int(indices.min()) < 0:
                 raise invalid_value(function, f"index {int(indices.min())} before the start of an array "
                                               "(GL would read out of bounds)")
-        self._batch = Batch(int(mode), elements=elements)
-        before = self.current_color, self.current_normal
-        try:
-            for i in indices:
-                self._array_element(int(i))
-        finally:
-            batch, self._batch = self._batch, None
+        batch = Batch(int(mode), elements=elements)
+        if len(indices) and enums.GL_VERTEX_ARRAY in arrays:
+            batch.extend(self._array_vertices(indices))
         if len(indices):
             # The spec leaves the current values the arrays supplied unspecified (the bounds of
             # the vertices that use them are open); the prediction takes Mesa's: the values
             # from before the draw, which tracking colour material follows again.
             self.unspecified |= self._array_values()
-            self.current_color, self.current_normal = before
             self._track_color()
         self.pipeline.run(batch)
 

@@ -75,12 +75,25 @@ UNSPECIFIED_NORMAL = 2
 
 
 @dataclass
-class Batch:
-    """The vertices of one glBegin/glEnd (or one array draw), as they arrived.
+class Vertices:
+    """A batch's vertices as arrays: positions (N, 4) object coordinates; normals (N, 3);
+    colors (N, 4) the current colour; front, back: each face's material at each vertex;
+    unspecified (N,) int64, each vertex's UNSPECIFIED_* bits."""
 
-    positions (N, 4) object coordinates; normals (N, 3); colors (N, 4) the current colour;
-    materials: the (front, back) Material objects current at each vertex; unspecified: each
-    vertex's UNSPECIFIED_* bits.
+    positions: np.ndarray
+    normals: np.ndarray
+    colors: np.ndarray
+    front: MaterialArrays
+    back: MaterialArrays
+    unspecified: np.ndarray
+
+
+@dataclass
+class Batch:
+    """The vertices of one glBegin/glEnd (``add``, one at a time) or of one array draw
+    (``extend``, all at once), as they arrived; ``vertices()`` gives them as arrays.
+
+    materials: the (front, back) Material objects current at each vertex added one at a time.
     """
 
     mode: int
@@ -90,6 +103,7 @@ class Batch:
     colors: list[np.ndarray] = field(default_factory=list)
     materials: list[tuple[Material, Material]] = field(default_factory=list)
     unspecified: list[int] = field(default_factory=list)
+    block: Vertices | None = None
 
     def add(self, position: np.ndarray, normal: np.ndarray, color: np.ndarray,
             materials: Sequence[Material], unspecified: int = 0) -> None:
@@ -98,6 +112,26 @@ class Batch:
         self.normals.append(np.array(normal, dtype=np.float64))
         self.colors.append(np.array(color, dtype=np.float64))
         self.materials.append((materials[0], materials[1]))
+
+    def extend(self, vertices: Vertices) -> None:
+        """An array draw's vertices, all at once (a batch holds one draw's, or ``add``'s)."""
+        if self.positions or self.block is not None:
+            raise ValueError("Batch.extend: the batch already holds vertices; an array draw makes a batch of its own")
+        self.block = vertices
+
+    def __len__(self) -> int:
+        return len(self.block.positions) if self.block is not None else len(self.positions)
+
+    def vertices(self) -> Vertices:
+        """The batch's vertices as arrays (N rows)."""
+        if self.block is not None:
+            return self.block
+        return Vertices(np.array(self.positions, dtype=np.float64).reshape(-1, 4),
+                        np.array(self.normals, dtype=np.float64).reshape(-1, 3),
+                        np.array(self.colors, dtype=np.float64).reshape(-1, 4),
+                        _material_arrays([m[0] for m in self.materials]),
+                        _material_arrays([m[1] for m in self.materials]),
+                        np.array(self.unspecified, dtype=np.int64))
 
 
 @dataclass
@@ -154,6 +188,23 @@ def _material_arrays(materials: Sequence[Material]) -> MaterialArrays:
         emission=np.array([m.emission for m in materials]).reshape(-1, 4),
         shininess=np.array([m.shininess for m in materials], dtype=np.float64),
     )
+
+
+#: The material parameters that each colour material mode tracks (§2.14.3).
+TRACKED_PARAMETERS = {
+    enums.GL_AMBIENT: ("ambient",), enums.GL_DIFFUSE: ("diffuse",), enums.GL_SPECULAR: ("specular",),
+    enums.GL_EMISSION: ("emission",), enums.GL_AMBIENT_AND_DIFFUSE: ("ambient", "diffuse"),
+}
+
+
+def material_rows(material: Material, count: int, colors: np.ndarray | None, mode: int) -> MaterialArrays:
+    """``material`` at ``count`` vertices, the parameters that colour material mode ``mode``
+    tracks taken from ``colors`` (count, 4) at each vertex (§2.14.3), or none where None."""
+    rows = {name: np.broadcast_to(getattr(material, name), (count, 4))
+            for name in ("ambient", "diffuse", "specular", "emission")}
+    if colors is not None:
+        rows.update({name: colors for name in TRACKED_PARAMETERS[mode]})
+    return MaterialArrays(**rows, shininess=np.full(count, material.shininess))
 
 
 def _widened_to_range(attrs: np.ndarray, original: np.ndarray) -> np.ndarray:
@@ -222,30 +273,29 @@ class Pipeline:
         self.feedback_sources = []
         self.optional_feedback = []
 
-    def light(self, batch: Batch) -> tuple[np.ndarray, np.ndarray, np.ndarray, Lit, Lit | None]:
+    def light(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray, np.ndarray, Lit, Lit | None]:
         """Eye (N, 4), clip (N, 4) coordinates, the clip coordinates' rounding error (N, 4,
-        ``clip_errors``) and the front (and back) lit colours of a batch."""
+        ``clip_errors``) and the front (and back) lit colours of a batch's vertices."""
         ctx = self.ctx
-        positions = np.array(batch.positions, dtype=np.float64).reshape(-1, 4)
+        positions = vertices.positions
         with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
             eye = positions @ ctx.modelview.T
             clip = eye @ ctx.projection.T
         clip_error = clip_errors(positions, ctx.modelview, ctx.projection)
-        colors = np.array(batch.colors, dtype=np.float64).reshape(-1, 4)
-        unspecified = np.array(batch.unspecified, dtype=np.int64)
+        colors, unspecified = vertices.colors, vertices.unspecified
         if not ctx.is_on(enums.GL_LIGHTING):
             color = np.clip(colors, 0.0, 1.0)
             zero = np.zeros_like(color)
             unlit = Lit(color, zero, color, color, zero, zero, np.zeros(len(color), np.uint8))
             return eye, clip, clip_error, _unspecified(unlit, (unspecified & UNSPECIFIED_COLOR) != 0), None
         with np.errstate(all="ignore"):
-            normals = self.normals(batch)
+            normals = self.normals(vertices)
         plan = self.plan()
-        front = light_vertices(plan, eye, normals, _material_arrays([m[0] for m in batch.materials]),
+        front = light_vertices(plan, eye, normals, vertices.front,
                                tier=ctx.precision, terms=self.record_terms)
         back = None
         if ctx.light_model.two_side:
-            back = light_vertices(plan, eye, -normals, _material_arrays([m[1] for m in batch.materials]),
+            back = light_vertices(plan, eye, -normals, vertices.back,
                                   tier=ctx.precision, terms=self.record_terms)
         # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
         used = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
@@ -253,10 +303,10 @@ class Pipeline:
         back = None if back is None else _unspecified(back, (unspecified & used) != 0)
         return eye, clip, clip_error, front, back
 
-    def normals(self, batch: Batch) -> np.ndarray:
-        """(N, 3) eye normals of a batch as the vertex stage uses them (§2.11.3)."""
+    def normals(self, vertices: Vertices) -> np.ndarray:
+        """(N, 3) eye normals of a batch's vertices as the vertex stage uses them (§2.11.3)."""
         ctx = self.ctx
-        return mx.eye_normals(np.array(batch.normals).reshape(-1, 3), ctx.modelview,
+        return mx.eye_normals(vertices.normals, ctx.modelview,
                               ctx.is_on(enums.GL_NORMALIZE), ctx.is_on(enums.GL_RESCALE_NORMAL))
 
     def plan(self) -> Plan:
@@ -265,7 +315,7 @@ class Pipeline:
         return make_plan(ctx.lights, [ctx.is_on(enums.GL_LIGHT0 + i) for i in range(len(ctx.lights))],
                          ctx.light_model)
 
-    def per_pixel(self, batch: Batch, eye: np.ndarray) -> np.ndarray | None:
+    def per_pixel(self, vertices: Vertices, eye: np.ndarray) -> np.ndarray | None:
         """Per-pixel shading's vertex columns (eye position, normal, front and back material;
         N rows), or None when the batch is shaded per vertex (Gouraud, or lighting off)."""
         ctx = self.ctx
@@ -275,16 +325,17 @@ class Pipeline:
             return None
         with np.errstate(all="ignore"):
             position = eye[:, :3] / eye[:, 3:4]
-            normals = self.normals(batch)
-        faces = [material_columns(_material_arrays([m[face] for m in batch.materials])) for face in (0, 1)]
+            normals = self.normals(vertices)
+        faces = [material_columns(material) for material in (vertices.front, vertices.back)]
         return np.hstack([position, normals, *faces])
 
     def run(self, batch: Batch) -> None:
         ctx = self.ctx
-        if not batch.positions:
+        if not len(batch):
             return
-        eye, clip, clip_error, front, back = self.light(batch)
-        per_pixel = self.per_pixel(batch, eye)
+        vertices = batch.vertices()
+        eye, clip, clip_error, front, back = self.light(vertices)
+        per_pixel = self.per_pixel(vertices, eye)
         plan = self.plan() if per_pixel is not None else None
         rows = np.hstack([clip, _face_block(front), _face_block(back if back is not None else front)]
                          + ([] if per_pixel is None else [per_pixel])
@@ -299,7 +350,7 @@ class Pipeline:
         feedback = ctx.render_mode == enums.GL_FEEDBACK
         raster: list[RasterPrimitive] = []
         nonconvex: list[np.ndarray] = []     # window x, y of each nonconvex polygon drawn
-        for prim in assemble(batch.mode, len(batch.positions)):
+        for prim in assemble(batch.mode, len(batch)):
             idx = np.array(prim.indices)
             whole = rows[idx].copy()
             if flat:

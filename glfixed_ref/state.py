@@ -243,3 +243,31 @@ def integer_to_float(values: np.ndarray, bits: int, signed: bool) -> np.ndarray:
     c = np.asarray(values, dtype=np.float64)
     return (2.0 * c + 1.0) / (2.0**bits - 1.0) if signed else c / (2.0**bits - 1.0)
 
+
+
+@dataclass(frozen=True)
+class ClientArray:
+    """One client array given by glVertexPointer, glNormalPointer or glColorPointer (§2.8).
+
+    size: components per element; gl_type: their GL type; step: values from one element to the
+    next (the stride in values, or ``size`` for a stride of 0); data: the values GL reads, by
+    reference, when a draw command executes (writing the array between the pointer call and
+    the draw changes what is drawn, as in GL).
+    """
+
+    size: int
+    gl_type: int
+    step: int
+    data: np.ndarray
+
+    def count(self) -> int:
+        """How many whole elements the data holds."""
+        values = self.data.size
+        return (values - self.size) // self.step + 1 if values >= self.size else 0
+
+    def rows(self) -> np.ndarray:
+        """(count, size) the elements as they are now: a view of ``data`` where it is contiguous."""
+        flat = self.data.reshape(-1)
+        if flat.size < self.size:
+            return np.empty((0, self.size), self.data.dtype)
+        return np.lib.stride_tricks.sliding_window_view(flat, self.size)[::self.step][: self.count()]

@@ -489,6 +489,52 @@ def test_vertex_arrays_equal_immediate_mode(call: str, mode: int, order: list) -
         assert np.array_equal(a, b)
 
 
+@pytest.mark.parametrize("face, mode", [(gl.GL_FRONT_AND_BACK, gl.GL_AMBIENT_AND_DIFFUSE), (gl.GL_BACK, gl.GL_SPECULAR),
+                                        (gl.GL_FRONT, gl.GL_EMISSION), (gl.GL_FRONT_AND_BACK, gl.GL_AMBIENT)])
+def test_colour_material_tracks_a_colour_array_as_immediate_mode(face: int, mode: int) -> None:
+    """§2.14.3 with §2.8: a colour array element becomes the current colour, and colour material
+    copies it into the tracked parameters of the tracked faces before the vertex is lit, for
+    every vertex of the draw, as glColor then glVertex do (two-sided, so the back is seen too)."""
+    def lit() -> Context:
+        ctx = _lit_context()
+        ctx.glColorMaterial(face, mode)
+        ctx.glLightModeli(gl.GL_LIGHT_MODEL_TWO_SIDE, 1)
+        ctx.glMaterialfv(gl.GL_BACK, gl.GL_SPECULAR, (0.25, 0.5, 0.75, 1.0))
+        return ctx
+
+    order = [0, 1, 2, 2, 1, 3]
+    expected = feedback(lit(), immediate(gl.GL_TRIANGLES, ARRAY_VERTICES[order], colors=ARRAY_COLOURS[order],
+                                         normals=ARRAY_NORMALS[order]))
+
+    def draw(ctx: Context) -> None:
+        ctx.glVertexPointer(3, gl.GL_FLOAT, 0, ARRAY_VERTICES)
+        ctx.glNormalPointer(gl.GL_FLOAT, 0, ARRAY_NORMALS)
+        ctx.glColorPointer(4, gl.GL_FLOAT, 0, ARRAY_COLOURS)
+        for array in (gl.GL_VERTEX_ARRAY, gl.GL_NORMAL_ARRAY, gl.GL_COLOR_ARRAY):
+            ctx.glEnableClientState(array)
+        ctx.glDrawElements(gl.GL_TRIANGLES, len(order), gl.GL_UNSIGNED_INT, np.array(order, np.uint32))
+
+    got = feedback(lit(), draw)
+    assert len(got) == len(expected) == 2
+    for (_, a), (_, b) in zip(got, expected):
+        assert np.array_equal(a, b)
+
+
+def test_arrays_are_read_when_the_draw_executes() -> None:
+    """§2.8: the arrays' elements are read when glDrawArrays executes, not when glVertexPointer is
+    called: a point written into the array between the two is drawn where it then is (x 0.5 in a
+    16-pixel window: window x 12, pixel column 12)."""
+    positions = np.zeros((1, 3), np.float32)
+    ctx = Context(16, 16)
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    ctx.glVertexPointer(3, gl.GL_FLOAT, 0, positions)
+    ctx.glEnableClientState(gl.GL_VERTEX_ARRAY)
+    positions[0, 0] = 0.5
+    ctx.glDrawArrays(gl.GL_POINTS, 0, 1)
+    image = ctx.glReadPixels(0, 0, 16, 16, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
+    assert np.argwhere(image[..., 0] == 255).tolist() == [[8, 12]]
+
+
 def test_vertex_array_stride_and_integer_colours() -> None:
     """An interleaved array with a stride, and unsigned-byte colours mapped by c / 255 (Table 2.9)."""
     interleaved = np.array([0.0, 0.0, 0.0, 99.0, 0.5, 0.0, 0.0, 99.0], np.float32)   # stride 16 bytes
