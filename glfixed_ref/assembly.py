@@ -27,34 +27,93 @@ class Assembled:
     reset: bool = False      # lines: the first segment of a strip or loop (GL_LINE_RESET_TOKEN)
 
 
-def assemble(mode: int, count: int) -> list[Assembled]:
+@dataclass(frozen=True)
+class Primitives:
+    """Every primitive that one draw's vertices form (§2.6.1), as arrays; P rows.
+
+    kind: "point", "line" or "polygon" (one mode makes one kind); indices: (P, n) int64 vertex
+    indices of each, in winding order; provoking: (P,) int64 each one's provoking vertex (a
+    vertex index); split_free: whether the implementation may split them into triangles as it
+    likes (quads and polygons); reset: (P,) bool, lines: the first segment of a strip or loop.
+    """
+
+    kind: str
+    indices: np.ndarray
+    provoking: np.ndarray
+    split_free: bool
+    reset: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.indices)
+
+    def assembled(self, k: int) -> Assembled:
+        """Primitive k on its own."""
+        return Assembled(self.kind, tuple(int(i) for i in self.indices[k]), int(self.provoking[k]),
+                         self.split_free, bool(self.reset[k]))
+
+
+def _primitives(kind: str, indices: np.ndarray, provoking: np.ndarray, split_free: bool = False,
+                reset: np.ndarray | None = None) -> Primitives:
+    indices = np.asarray(indices, np.int64)
+    return Primitives(kind, indices, np.asarray(provoking, np.int64), split_free,
+                      np.zeros(len(indices), bool) if reset is None else reset)
+
+
+def assemble(mode: int, count: int) -> Primitives:
     """The primitives that ``count`` vertices form in ``mode``; incomplete ones are dropped."""
+    def starts(first: int, last: int, step: int) -> np.ndarray:   # the first vertex of each
+        return np.arange(first, max(last, first), step, dtype=np.int64)[:, None]
+
     if mode == enums.GL_POINTS:
-        return [Assembled("point", (i,), i) for i in range(count)]
+        i = starts(0, count, 1)
+        return _primitives("point", i, i[:, 0])
     if mode == enums.GL_LINES:
-        return [Assembled("line", (i, i + 1), i + 1, reset=True) for i in range(0, count - 1, 2)]
+        i = starts(0, count - 1, 2)
+        return _primitives("line", i + [0, 1], i[:, 0] + 1, reset=np.ones(len(i), bool))
     if mode in (enums.GL_LINE_STRIP, enums.GL_LINE_LOOP):
-        lines = [Assembled("line", (i, i + 1), i + 1, reset=i == 0) for i in range(count - 1)]
+        i = starts(0, count - 1, 1)
+        indices, provoking = i + [0, 1], i[:, 0] + 1
         if mode == enums.GL_LINE_LOOP and count >= 2:
-            lines.append(Assembled("line", (count - 1, 0), 0))
-        return lines
+            indices, provoking = np.vstack([indices, [[count - 1, 0]]]), np.append(provoking, 0)
+        return _primitives("line", indices, provoking, reset=np.arange(len(indices)) == 0)
     if mode == enums.GL_TRIANGLES:
-        return [Assembled("polygon", (i, i + 1, i + 2), i + 2) for i in range(0, count - 2, 3)]
+        i = starts(0, count - 2, 3)
+        return _primitives("polygon", i + [0, 1, 2], i[:, 0] + 2)
     if mode == enums.GL_TRIANGLE_STRIP:
         # Every other triangle is wound backwards so that all keep the strip's orientation.
-        return [Assembled("polygon", (i, i + 1, i + 2) if i % 2 == 0 else (i + 1, i, i + 2), i + 2)
-                for i in range(count - 2)]
+        i = starts(0, count - 2, 1)
+        odd = i % 2 == 1
+        return _primitives("polygon", np.where(odd, i + [1, 0, 2], i + [0, 1, 2]), i[:, 0] + 2)
     if mode == enums.GL_TRIANGLE_FAN:
-        return [Assembled("polygon", (0, i + 1, i + 2), i + 2) for i in range(count - 2)]
+        i = starts(0, count - 2, 1)
+        return _primitives("polygon", np.hstack([np.zeros_like(i), i + 1, i + 2]), i[:, 0] + 2)
     if mode == enums.GL_QUADS:
-        return [Assembled("polygon", (i, i + 1, i + 2, i + 3), i + 3, split_free=True)
-                for i in range(0, count - 3, 4)]
+        i = starts(0, count - 3, 4)
+        return _primitives("polygon", i + [0, 1, 2, 3], i[:, 0] + 3, split_free=True)
     if mode == enums.GL_QUAD_STRIP:
-        return [Assembled("polygon", (i, i + 1, i + 3, i + 2), i + 3, split_free=True)
-                for i in range(0, count - 3, 2)]
+        i = starts(0, count - 3, 2)
+        return _primitives("polygon", i + [0, 1, 3, 2], i[:, 0] + 3, split_free=True)
     if mode == enums.GL_POLYGON:
-        return [Assembled("polygon", tuple(range(count)), 0, split_free=count > 3)] if count >= 3 else []
+        whole = np.arange(count)[None, :] if count >= 3 else np.empty((0, 3), np.int64)
+        return _primitives("polygon", whole, np.zeros(len(whole)), split_free=count > 3)
     raise ValueError(f"assemble: mode {mode} is not a primitive mode")
+
+
+def signed_areas(window_xy: np.ndarray) -> np.ndarray:
+    """``signed_area`` of many polygons: window_xy (..., n, 2); returns (...)."""
+    x, y = window_xy[..., 0], window_xy[..., 1]
+    return 0.5 * np.sum(x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y, axis=-1)
+
+
+def area_errors(window_xy: np.ndarray, moved: np.ndarray) -> np.ndarray:
+    """``area_error`` of many polygons: window_xy (..., n, 2), moved (..., n); returns (...)."""
+    x, y = window_xy[..., 0], window_xy[..., 1]
+    def roll(a: np.ndarray, shift: int) -> np.ndarray:
+        return np.roll(a, shift, axis=-1)
+    terms = np.sum(np.abs(x * roll(y, -1)) + np.abs(roll(x, -1) * y), axis=-1)
+    spans = np.abs(roll(x, -1) - roll(x, 1)) + np.abs(roll(y, -1) - roll(y, 1))
+    reach = np.sum(moved * spans, axis=-1) / 2 + np.sum(moved * roll(moved, -1), axis=-1)
+    return x.shape[-1] * 2.0**-24 * terms + reach        # a is half the sum: half of 2n units
 
 
 def signed_area(window_xy: np.ndarray) -> float:
@@ -62,8 +121,7 @@ def signed_area(window_xy: np.ndarray) -> float:
 
     window_xy: (n, 2).  Positive for counter-clockwise winding.
     """
-    x, y = window_xy[:, 0], window_xy[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return float(signed_areas(window_xy))
 
 
 def area_error(window_xy: np.ndarray, moved: np.ndarray) -> float:
@@ -76,11 +134,7 @@ def area_error(window_xy: np.ndarray, moved: np.ndarray) -> float:
     e_i changes it by at most e_i (|x_(i+1) - x_(i-1)| + |y_(i+1) - y_(i-1)|) / 2, and two
     neighbours together by e_i e_(i+1) more.
     """
-    x, y = window_xy[:, 0], window_xy[:, 1]
-    terms = float(np.sum(np.abs(x * np.roll(y, -1)) + np.abs(np.roll(x, -1) * y)))
-    spans = np.abs(np.roll(x, -1) - np.roll(x, 1)) + np.abs(np.roll(y, -1) - np.roll(y, 1))
-    reach = float(np.sum(moved * spans) / 2 + np.sum(moved * np.roll(moved, -1)))
-    return len(x) * 2.0**-24 * terms + reach        # a is half the sum: half of 2n units
+    return float(area_errors(window_xy, moved))
 
 
 #: Turns smaller than this, relative to the edges' lengths, count as straight in ``is_convex``.

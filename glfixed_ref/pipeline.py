@@ -19,11 +19,12 @@ import numpy as np
 
 from . import enums
 from . import matrix as mx
-from .assembly import Assembled, area_error, assemble, is_convex, is_planar, signed_area
+from .assembly import Assembled, Primitives, area_error, area_errors, assemble, is_convex, is_planar, signed_area, signed_areas
 from .clip import clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
-from .raster import FACING, FLOAT32_ROUNDOFF, MAX_SPLIT_VERTICES, RasterPrimitive, fan_triangles, position_error
+from .raster import (FACING, FLOAT32_ROUNDOFF, MAX_SPLIT_VERTICES, SPLIT, Polygons, RasterPrimitive, fan_triangles,
+                     position_error)
 from .shading import ATTRIBUTES, PerPixel, material_columns, shade_fragments
 from .state import GL_MAX_LIGHTS, Material
 
@@ -256,6 +257,32 @@ def _face(rows: np.ndarray, use_back: bool) -> np.ndarray:
     return rows[:, base:base + FACE_COLUMNS]
 
 
+def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Colour sum (§3.9): primary + secondary, clamped per fragment by the rasterizer; and its
+    bounds.  face: (..., FACE_COLUMNS) one face's colour columns; returns three (..., 4)."""
+    return (face[..., 0:4] + face[..., 4:8], face[..., 8:12] + face[..., 16:20],
+            face[..., 12:16] + face[..., 20:24])
+
+
+def _in_order(batched: Polygons, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]
+              ) -> list[RasterPrimitive | Polygons]:
+    """A draw's raster primitives in primitive order: ``batched``, the polygons drawn together
+    (``Pipeline._triangles``), the primitive indices ``batched_at`` (D,) increasing, and
+    ``pieces``, each primitive drawn on its own (its index, its raster primitives), in
+    increasing order.  The batch is cut only where a piece comes between its polygons."""
+    ordered: list[RasterPrimitive | Polygons] = []
+    start = 0
+    for at, drawn in pieces:
+        cut = int(np.searchsorted(batched_at, at))
+        if cut > start:
+            ordered.append(batched.take(slice(start, cut)))
+        ordered += drawn
+        start = cut
+    if start < len(batched):
+        ordered.append(batched.take(slice(start, None)))
+    return ordered
+
+
 class Pipeline:
     """Runs batches for one Context and keeps what feedback emitted (``records``)."""
 
@@ -346,67 +373,19 @@ class Pipeline:
         # module does).
         quad_from_v1 = batch.mode == enums.GL_QUADS and ctx.framebuffer.rasterizer.quad_from_v1(
             batch.elements, not np.all(inside))
-        flat = ctx.shade_model == enums.GL_FLAT
         feedback = ctx.render_mode == enums.GL_FEEDBACK
-        raster: list[RasterPrimitive] = []
+        prims = assemble(batch.mode, len(batch))
+        batched, batched_at, triangles = np.zeros(len(prims), bool), np.zeros(0, np.int64), None
+        if not feedback and plan is None and prims.kind == "polygon" and prims.indices.shape[1] == 3:
+            batched, batched_at, triangles = self._triangles(prims, rows, inside, back is not None)
+        pieces: list[tuple[int, list[RasterPrimitive]]] = []
         nonconvex: list[np.ndarray] = []     # window x, y of each nonconvex polygon drawn
-        for prim in assemble(batch.mode, len(batch)):
-            idx = np.array(prim.indices)
-            whole = rows[idx].copy()
-            if flat:
-                # §2.14.7: every vertex takes the provoking vertex's colours (both faces); per
-                # pixel, the material too (it is gl_Color's), but not the position and normal.
-                whole[:, 4:PER_PIXEL] = rows[prim.provoking, 4:PER_PIXEL]
-                whole[:, GEOMETRY.stop:CLIP_ERROR.start] = rows[prim.provoking, GEOMETRY.stop:CLIP_ERROR.start]
-            clipped = not np.all(inside[idx])
-            attrs = whole
-            if clipped:
-                attrs = clip_polygon(whole) if prim.kind == "polygon" else (
-                    clip_line(whole) if prim.kind == "line" else whole[:0])
-                if len(attrs) == 0:
-                    continue
-            window = self.window(attrs[:, CLIP])
-            region = self._undefined_region(prim, whole[:, CLIP], None if clipped else window)
-            convex = region is None
-            if region is not None:       # even if culled: GL may draw parts of it (§2.6.1)
-                nonconvex.append(region)
-            use_back, culled = False, False
-            # Where rounding may turn a convex polygon the other way or make its area 0
-            # (Facing.ambiguous): the use_back of the other facing where GL may draw it so, and
-            # whether GL may leave the predicted draw out (culled, or of no area).
-            other: bool | None = None
-            optional = False
-            if prim.kind == "polygon":
-                facing = self._facing(window, self.window_errors(attrs[:, CLIP], attrs[:, CLIP_ERROR]))
-                culled, use_back = facing.culled, back is not None and not facing.front
-                if convex and facing.ambiguous:
-                    if not facing.other_culled and (culled or back is not None):
-                        other = back is not None and facing.front
-                    optional = not culled
-                # Feedback keeps a nonconvex one (undefined), and its prediction culls each half
-                # of the fan by its own facing (unless clipped).
-                if culled and other is None and (convex or (clipped and not feedback)):
-                    continue
-            if feedback:
-                if not culled or not convex:
-                    self._feedback(prim, idx, rows, attrs, window, clipped, use_back, back if use_back else front,
-                                   convex, other, optional, two_sided=prim.kind == "polygon" and back is not None)
-                elif other is not None:
-                    self._optional_feedback(attrs, window, other, back if other else front)
-            elif prim.kind == "line":
-                ctx.unmodelled.add("lines (feedback only)")
-            elif not np.all(np.isfinite(window)):
-                ctx.framebuffer.undefined()
-            else:
-                order = np.roll(np.arange(len(idx)), -1) if quad_from_v1 else np.arange(len(idx))
-                if not convex and not clipped:
-                    raster += self._nonconvex_fan(attrs[order], window[order], back is not None, plan)
-                    continue
-                faces = ([] if culled else [(use_back, False)]) + ([] if other is None else [(other, True)])
-                for face_back, alternative in faces:
-                    drawn = self._rasterized(prim, whole[order], attrs, window, order, clipped, face_back, plan)
-                    raster += [replace(p, bound_only=True, bound_reason=FACING) if alternative else replace(p, optional=optional)
-                               for p in drawn]
+        for k in np.flatnonzero(~batched):
+            drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, nonconvex)
+            if drawn:
+                pieces.append((int(k), drawn))
+        raster = [piece for _, drawn in pieces for piece in drawn] if triangles is None else \
+            _in_order(triangles, batched_at, pieces)
         if not feedback:
             ctx.note_unapplied(UNMODELLED_CAPS)
         if raster:
@@ -414,6 +393,108 @@ class Pipeline:
         if not feedback:
             for window_xy in nonconvex:
                 ctx.framebuffer.undefined(window_xy)
+
+    def _triangles(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, two_sided: bool
+                   ) -> tuple[np.ndarray, np.ndarray, Polygons]:
+        """Every triangle of a draw that needs nothing but the common path, at once: inside the
+        view volume (no clipping, §2.12), of finite window coordinates, and of a signed area
+        whose sign rounding cannot change (``Facing.ambiguous``).  Each is flatshaded (§2.14.7),
+        faced and culled (§2.14.1, §3.5.1) by masks; one with a vertex repeated covers nothing,
+        as in ``_raster_primitive``.  prims: the draw's triangles, P of them; rows: (N, k) the
+        vertex rows.  Returns which of the P are done here (P,) bool, the indices (D,) of those
+        drawn, and their Polygons; the caller takes the rest one by one (``_primitive``)."""
+        ctx = self.ctx
+        whole = rows[prims.indices]                                               # (P, 3, k)
+        if ctx.shade_model == enums.GL_FLAT:
+            whole[:, :, 4:PER_PIXEL] = rows[prims.provoking, None, 4:PER_PIXEL]
+        count = len(prims)
+        clip = whole[..., CLIP].reshape(-1, 4)
+        window = self.window(clip).reshape(count, 3, 3)
+        moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(count, 3)
+        area = signed_areas(window[..., :2])
+        front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
+        slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
+        with np.errstate(invalid="ignore"):
+            ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
+        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & ~ambiguous
+        corners = whole[..., CLIP]
+        distinct = np.all(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1)
+        drawn = np.flatnonzero(done & ~self._culled(front) & distinct)
+        use_back = (two_sided & ~front[drawn])[:, None, None]
+        face = np.where(use_back, whole[drawn, :, 4 + FACE_COLUMNS:PER_PIXEL], whole[drawn, :, 4:4 + FACE_COLUMNS])
+        never = np.zeros(len(drawn), bool)
+        polygons = Polygons(window[drawn], whole[drawn, :, 3], *_colour_sum(face), moved[drawn],
+                            split_free=never, bound_only=never, optional=never,
+                            bound_reason=np.full(len(drawn), SPLIT, np.uint8))
+        return done, drawn, polygons
+
+    def _primitive(self, prim: Assembled, rows: np.ndarray, inside: np.ndarray, front: Lit, back: Lit | None,
+                   plan: Plan | None, quad_from_v1: bool, nonconvex: list[np.ndarray]) -> list[RasterPrimitive]:
+        """One primitive, the general way: flatshaded, clipped, faced and culled, then written to
+        feedback or returned as the raster primitives that draw it (the predicted one, and the
+        other ways GL may draw it, bound only).  rows: (N, k) the batch's vertex rows; inside:
+        (N,) each vertex inside the view volume; nonconvex: gathers the window x, y of each
+        nonconvex polygon, whose pixels the caller leaves open."""
+        ctx = self.ctx
+        flat = ctx.shade_model == enums.GL_FLAT
+        feedback = ctx.render_mode == enums.GL_FEEDBACK
+        raster: list[RasterPrimitive] = []
+        idx = np.array(prim.indices)
+        whole = rows[idx].copy()
+        if flat:
+            # §2.14.7: every vertex takes the provoking vertex's colours (both faces); per
+            # pixel, the material too (it is gl_Color's), but not the position and normal.
+            whole[:, 4:PER_PIXEL] = rows[prim.provoking, 4:PER_PIXEL]
+            whole[:, GEOMETRY.stop:CLIP_ERROR.start] = rows[prim.provoking, GEOMETRY.stop:CLIP_ERROR.start]
+        clipped = not np.all(inside[idx])
+        attrs = whole
+        if clipped:
+            attrs = clip_polygon(whole) if prim.kind == "polygon" else (
+                clip_line(whole) if prim.kind == "line" else whole[:0])
+            if len(attrs) == 0:
+                return []
+        window = self.window(attrs[:, CLIP])
+        region = self._undefined_region(prim, whole[:, CLIP], None if clipped else window)
+        convex = region is None
+        if region is not None:       # even if culled: GL may draw parts of it (§2.6.1)
+            nonconvex.append(region)
+        use_back, culled = False, False
+        # Where rounding may turn a convex polygon the other way or make its area 0
+        # (Facing.ambiguous): the use_back of the other facing where GL may draw it so, and
+        # whether GL may leave the predicted draw out (culled, or of no area).
+        other: bool | None = None
+        optional = False
+        if prim.kind == "polygon":
+            facing = self._facing(window, self.window_errors(attrs[:, CLIP], attrs[:, CLIP_ERROR]))
+            culled, use_back = facing.culled, back is not None and not facing.front
+            if convex and facing.ambiguous:
+                if not facing.other_culled and (culled or back is not None):
+                    other = back is not None and facing.front
+                optional = not culled
+            # Feedback keeps a nonconvex one (undefined), and its prediction culls each half
+            # of the fan by its own facing (unless clipped).
+            if culled and other is None and (convex or (clipped and not feedback)):
+                return []
+        if feedback:
+            if not culled or not convex:
+                self._feedback(prim, idx, rows, attrs, window, clipped, use_back, back if use_back else front,
+                               convex, other, optional, two_sided=prim.kind == "polygon" and back is not None)
+            elif other is not None:
+                self._optional_feedback(attrs, window, other, back if other else front)
+        elif prim.kind == "line":
+            ctx.unmodelled.add("lines (feedback only)")
+        elif not np.all(np.isfinite(window)):
+            ctx.framebuffer.undefined()
+        else:
+            order = np.roll(np.arange(len(idx)), -1) if quad_from_v1 else np.arange(len(idx))
+            if not convex and not clipped:
+                return self._nonconvex_fan(attrs[order], window[order], back is not None, plan)
+            faces = ([] if culled else [(use_back, False)]) + ([] if other is None else [(other, True)])
+            for face_back, alternative in faces:
+                drawn = self._rasterized(prim, whole[order], attrs, window, order, clipped, face_back, plan)
+                raster += [replace(p, bound_only=True, bound_reason=FACING) if alternative else replace(p, optional=optional)
+                           for p in drawn]
+        return raster
 
     def _rasterized(self, prim: Assembled, whole: np.ndarray, attrs: np.ndarray, window: np.ndarray, order: np.ndarray,
                     clipped: bool, use_back: bool, plan: Plan | None) -> list[RasterPrimitive]:
@@ -434,16 +515,16 @@ class Pipeline:
         area = signed_area(window[:, :2])
         front = bool(area > 0 if ctx.front_face == enums.GL_CCW else area < 0)
         if moved is None:
-            return Facing(front, self._culled(front))
+            return Facing(front, bool(self._culled(front)))
         moved = moved + position_error(np.abs(window[:, :2]).max(axis=1), ctx.framebuffer.rasterizer.subpixel_bits)
         ambiguous = bool(abs(area) <= area_error(window[:, :2], moved))
-        return Facing(front, self._culled(front), ambiguous, self._culled(not front))
+        return Facing(front, bool(self._culled(front)), ambiguous, bool(self._culled(not front)))
 
-    def _culled(self, front: bool) -> bool:
-        """§3.5.1: whether a polygon facing so is culled."""
+    def _culled(self, front: np.ndarray) -> np.ndarray:
+        """§3.5.1: whether polygons facing so (front: any shape, bool) are culled (that shape)."""
         ctx = self.ctx
-        return ctx.is_on(enums.GL_CULL_FACE) and (
-            ctx.cull_face_mode == enums.GL_FRONT_AND_BACK or (ctx.cull_face_mode == enums.GL_FRONT) == front)
+        return ctx.is_on(enums.GL_CULL_FACE) & ((ctx.cull_face_mode == enums.GL_FRONT_AND_BACK)
+                                                | ((ctx.cull_face_mode == enums.GL_FRONT) == np.asarray(front)))
 
     def _nonconvex_fan(self, attrs: np.ndarray, window: np.ndarray, two_sided: bool, plan: Plan | None
                        ) -> list[RasterPrimitive]:
@@ -570,8 +651,7 @@ class Pipeline:
             if len(attrs) < 3:
                 return None
         face = _face(attrs, use_back)
-        # Colour sum (§3.9): primary + secondary, clamped per fragment by the rasterizer.
-        color, color_lo, color_hi = face[:, 0:4] + face[:, 4:8], face[:, 8:12] + face[:, 16:20], face[:, 12:16] + face[:, 20:24]
+        color, color_lo, color_hi = _colour_sum(face)
         shading = None
         if plan is not None:
             # The face's normal (negated for the back, §2.14.1) and material.

@@ -185,6 +185,64 @@ class RasterPrimitive:
                 raise ValueError(f"RasterPrimitive.{name}: expected shape {shape} for {n} vertices; got {got}")
 
 
+@dataclass(frozen=True)
+class Polygons:
+    """P convex polygons of n vertices each, in draw order: RasterPrimitive's polygons as arrays.
+
+    window: (P, n, 3) window x, y (px) and z; clip_w: (P, n); color, color_lo, color_hi:
+    (P, n, 4); position_error: (P, n) px; split_free, bound_only, optional: (P,) bool;
+    bound_reason: (P,) uint8; each as RasterPrimitive's field of the same name.  per_pixel:
+    the draw's per-pixel shading (its plan and tier; every polygon is shaded so), with
+    attributes (P, n, K) each polygon's vertex inputs; None for Gouraud shading.
+    """
+
+    window: np.ndarray
+    clip_w: np.ndarray
+    color: np.ndarray
+    color_lo: np.ndarray
+    color_hi: np.ndarray
+    position_error: np.ndarray
+    split_free: np.ndarray
+    bound_only: np.ndarray
+    optional: np.ndarray
+    bound_reason: np.ndarray
+    per_pixel: PerPixel | None = None
+    attributes: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.window)
+
+    @staticmethod
+    def of(prims: Sequence[RasterPrimitive]) -> Polygons:
+        """Polygons of the same vertex count, all shaded per pixel or none, stacked."""
+        def stack(name: str) -> np.ndarray:
+            return np.stack([getattr(p, name) for p in prims])
+        shading = prims[0].per_pixel
+        return Polygons(stack("window"), stack("clip_w"), stack("color"), stack("color_lo"), stack("color_hi"),
+                        np.stack([p.moved() for p in prims]), stack("split_free"), stack("bound_only"),
+                        stack("optional"), stack("bound_reason").astype(np.uint8), shading,
+                        None if shading is None else np.stack([p.per_pixel.attributes for p in prims]))  # type: ignore[union-attr]
+
+    @staticmethod
+    def concatenate(parts: Sequence[Polygons]) -> Polygons:
+        """Polygons of the same vertex count and shading, one after the other."""
+        if len(parts) == 1:
+            return parts[0]
+        arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in _POLYGON_ARRAYS}
+        attributes = None if parts[0].per_pixel is None else np.concatenate([p.attributes for p in parts])  # type: ignore[misc]
+        return Polygons(**arrays, per_pixel=parts[0].per_pixel, attributes=attributes)
+
+    def take(self, rows: np.ndarray | slice) -> Polygons:
+        """The polygons ``rows`` (an index array, a mask or a slice)."""
+        arrays = {name: getattr(self, name)[rows] for name in _POLYGON_ARRAYS}
+        return Polygons(**arrays, per_pixel=self.per_pixel,
+                        attributes=None if self.attributes is None else self.attributes[rows])
+
+
+_POLYGON_ARRAYS = ("window", "clip_w", "color", "color_lo", "color_hi", "position_error", "split_free", "bound_only",
+                   "optional", "bound_reason")
+
+
 @dataclass
 class _Fragments:
     """Every (primitive, pixel) pair that some conforming rasterizer may produce; F rows.
@@ -324,19 +382,19 @@ def depth_counts_bounds(depth: np.ndarray, error: np.ndarray) -> tuple[np.ndarra
     return np.clip(lo, 0, DEPTH_MAX).astype(np.int64), np.clip(hi, 0, DEPTH_MAX).astype(np.int64)
 
 
-def _depth_key(window: np.ndarray) -> int:
+def _depth_keys(window: np.ndarray) -> np.ndarray:
     """Invariance (Appendix A, rule 1): the same depths give the same fixed-point values.
 
     Fragments of a primitive whose window coordinates are bitwise those of the one that wrote
-    the buffer, or of a constant depth equal to it, compare exactly.  Returns a non-zero key.
+    the buffer, or of a constant depth equal to it, compare exactly.  window: (P, n, 3); returns
+    (P,) int64 keys, never 0: equal for two primitives of bitwise equal window coordinates, or
+    of one constant depth each, the same.
     """
-    z = window[:, 2]
-    data = ("z", float(z[0])) if np.all(z == z[0]) else ("xyz", window.tobytes())
-    return hash(data) | 1
-
-
-def _constant_depth_key(z: float) -> int:
-    return hash(("z", float(z))) | 1
+    window = window + 0.0                                # -0.0 as 0.0
+    z = window[..., 2]
+    constant = np.all(z == z[..., :1], axis=-1)
+    keys = np.where(constant, _hash_rows(z[:, :1]), _hash_rows(window.reshape(len(window), -1)) ^ _XYZ)
+    return keys | 1
 
 
 #: A split-free polygon with more vertices than this takes the spec's own bound, any convex
@@ -372,6 +430,30 @@ def _box_size(extent: np.ndarray) -> np.ndarray:
     rounded up to a multiple of 4 (to a power of two above 32), so that few boxes share a size."""
     size = np.ceil(extent).astype(np.int64) + 3
     return np.where(size <= 32, -(-size // 4) * 4, 2 ** np.ceil(np.log2(size)).astype(np.int64))
+
+
+def _in_draw_order(prims: Sequence[RasterPrimitive | Polygons]
+                   ) -> tuple[list[tuple[Polygons, np.ndarray]], list[tuple[int, RasterPrimitive]]]:
+    """A draw's primitives numbered in order (a Polygons takes one number a polygon, a line one
+    too, though lines are not drawn): the polygons as Polygons with their numbers (P,), those
+    given one by one stacked by vertex count and shading, and the points with theirs."""
+    batches: list[tuple[Polygons, np.ndarray]] = []
+    singles: dict[tuple[int, bool], list[tuple[int, RasterPrimitive]]] = {}
+    points: list[tuple[int, RasterPrimitive]] = []
+    order = 0
+    for item in prims:
+        if isinstance(item, Polygons):
+            batches.append((item, np.arange(order, order + len(item), dtype=np.int64)))
+            order += len(item)
+            continue
+        if item.kind == "polygon":
+            singles.setdefault((len(item.window), item.per_pixel is not None), []).append((order, item))
+        elif item.kind == "point":
+            points.append((order, item))
+        order += 1
+    for group in singles.values():
+        batches.append((Polygons.of([p for _, p in group]), np.array([o for o, _ in group], np.int64)))
+    return batches, points
 
 
 class Framebuffer:
@@ -416,10 +498,12 @@ class Framebuffer:
             lo, hi = depth_counts_bounds(np.array(counts), np.array(0.0))
             self._depth[:] = np.int64(np.rint(counts))
             self._depth_lo[:], self._depth_hi[:] = lo, hi
-            self._depth_key[:] = _constant_depth_key(clear_depth)
+            self._depth_key[:] = _depth_keys(np.array([[[0.0, 0.0, float(clear_depth)]]]))[0]
 
-    def draw(self, prims: Sequence[RasterPrimitive], depth_test: bool, depth_func: int, depth_mask: bool) -> None:
-        """Rasterize ``prims`` in order: later primitives over earlier, depth-tested in order.
+    def draw(self, prims: Sequence[RasterPrimitive | Polygons], depth_test: bool, depth_func: int,
+             depth_mask: bool) -> None:
+        """Rasterize ``prims`` in order: later primitives over earlier, depth-tested in order (a
+        Polygons stands for its polygons, in their order).
 
         depth_func: a GL enum (GL_LESS, GL_LEQUAL, ... all eight of §4.1.5).  The depth buffer is
         written only where the depth test is enabled, passes, and depth_mask is True.  Lines are
@@ -427,7 +511,8 @@ class Framebuffer:
         """
         if depth_func not in DEPTH_FUNCS:
             raise ValueError(f"Framebuffer.draw: depth_func {depth_func:#06x} is not one of GL_NEVER..GL_ALWAYS")
-        parts = self._polygon_fragments(prims) + self._point_fragments(prims)
+        polygons, points = _in_draw_order(prims)
+        parts = self._polygon_fragments(polygons) + self._point_fragments(points)
         if not parts:
             return
         frags = _shared_edges_merged(_Fragments.concatenate(parts))
@@ -475,32 +560,36 @@ class Framebuffer:
 
     # -- polygons -------------------------------------------------------------------------------
 
-    def _polygon_fragments(self, prims: Sequence[RasterPrimitive]) -> list[_Fragments]:
-        """Group polygons by vertex count, split freedom and bounding-box size; rasterize each group at once."""
-        groups: dict[tuple[int, bool, int, int, bool, bool], list[int]] = {}
-        for order, prim in enumerate(prims):
-            if prim.kind != "polygon":
-                continue
-            xy = prim.window[:, :2]
-            bw, bh = (int(v) for v in _box_size(xy.max(axis=0) - xy.min(axis=0)))
-            key = (len(xy), bool(prim.split_free and len(xy) > 3), bw, bh, prim.per_pixel is not None, prim.bound_only)
-            groups.setdefault(key, []).append(order)
-        return [self._polygon_group(prims, orders, *key) for key, orders in groups.items()]
+    def _polygon_fragments(self, batches: Sequence[tuple[Polygons, np.ndarray]]) -> list[_Fragments]:
+        """Group polygons by vertex count, shading, split freedom and bounding-box size; rasterize
+        each group at once.  batches: each Polygons with its polygons' orders in the draw (P,)."""
+        by_kind: dict[tuple[int, bool], list[tuple[Polygons, np.ndarray]]] = {}
+        for polys, orders in batches:
+            by_kind.setdefault((polys.window.shape[1], polys.per_pixel is not None), []).append((polys, orders))
+        fragments = []
+        for (n, _), parts in by_kind.items():
+            polys = Polygons.concatenate([p for p, _ in parts])
+            orders = np.concatenate([o for _, o in parts])
+            xy = polys.window[..., :2]
+            box = _box_size(xy.max(axis=1) - xy.min(axis=1))                 # (P, 2)
+            keys = np.column_stack([polys.split_free & (n > 3), box, polys.bound_only]).astype(np.int64)
+            unique, group = np.unique(keys, axis=0, return_inverse=True)
+            for j, (split_free, bw, bh, bound_only) in enumerate(unique):
+                rows = np.flatnonzero(group.reshape(-1) == j)
+                fragments.append(self._polygon_group(polys.take(rows), orders[rows], n, bool(split_free), int(bw),
+                                                     int(bh), bool(bound_only)))
+        return fragments
 
-    def _polygon_group(
-        self, prims: Sequence[RasterPrimitive], orders: list[int], n: int, split_free: bool, bw: int, bh: int,
-        per_pixel: bool, bound_only: bool,
-    ) -> _Fragments:
-        """Fragments of P convex n-gons whose bounding boxes fit in bw x bh pixels.
+    def _polygon_group(self, polys: Polygons, orders: np.ndarray, n: int, split_free: bool, bw: int, bh: int,
+                       bound_only: bool) -> _Fragments:
+        """Fragments of P convex n-gons whose bounding boxes fit in bw x bh pixels; orders (P,)
+        their places in the draw.
 
         Coverage is evaluated over each polygon's box, (P, H, W); colour and depth only at the F
-        centres some rasterizer may cover.  per_pixel: the polygons are shaded per fragment
-        (every one has ``per_pixel`` inputs, and all share the plan of one draw).
+        centres some rasterizer may cover.  Polygons shaded per pixel share the plan of one draw.
         """
-        window = np.stack([prims[i].window for i in orders])  # (P, n, 3)
-        clip_w = np.stack([prims[i].clip_w for i in orders])  # (P, n)
-        color = np.stack([np.stack([prims[i].color, prims[i].color_lo, prims[i].color_hi]) for i in orders])
-        moved = np.stack([prims[i].moved() for i in orders])  # (P, n)
+        window, clip_w, moved = polys.window, polys.clip_w, polys.position_error     # (P, n, 3), (P, n), (P, n)
+        color = np.stack([polys.color, polys.color_lo, polys.color_hi], axis=1)    # (P, 3, n, 4)
         x, y, z = window[..., 0], window[..., 1], window[..., 2]
         ox = np.floor(x.min(axis=1) - 1).astype(np.int64)  # (P,) box origin, pixels
         oy = np.floor(y.min(axis=1) - 1).astype(np.int64)
@@ -514,7 +603,7 @@ class Framebuffer:
                                                      px + 0.5, py + 0.5, *edges)
         p, r, c = np.nonzero(inside_buffer & (maybe | covered))
         certain, single = certain[p, r, c], single[p, r, c]
-        optional = np.array([prims[i].optional for i in orders])[p]
+        optional = polys.optional[p]
         if bound_only:
             covered[:] = False
             certain[:] = False
@@ -528,31 +617,26 @@ class Framebuffer:
         edge_side = np.where(shared, edge_sides[p, np.maximum(single, 0)], 0).astype(np.int8)
 
         triples, fan = _candidate_triangles(n, split_free)
-        shading = None
-        if per_pixel:
-            first = prims[orders[0]].per_pixel
-            assert first is not None
-            inputs = np.stack([prims[i].per_pixel.attributes for i in orders])  # type: ignore[union-attr]
-            shading = (first, inputs[p])
+        shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
         frag = self._interpolate(
             x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, px[p, r, c] + 0.5, py[p, r, c] + 0.5, shading
         )
-        if split_free and n > MAX_SPLIT_VERTICES and not per_pixel:
+        if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
             low, high = color[p, 1].min(axis=1), color[p, 2].max(axis=1)  # (F, 4) the vertex colours' hull
             hull_lo, hull_hi = rgba8_bounds(low, high, PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(high))
             widened = np.any((hull_lo < frag["lo"]) | (hull_hi > frag["hi"]), axis=1)
             frag["lo"], frag["hi"] = np.minimum(frag["lo"], hull_lo), np.maximum(frag["hi"], hull_hi)
             frag["reasons"] = frag["reasons"] | np.where(widened, SPLIT, 0).astype(np.uint8)
-        keys = np.array([_depth_key(prims[i].window) for i in orders], np.int64)
+        keys = _depth_keys(window)
         return _Fragments(
             pixel=py[p, r, c] * self.width + px[p, r, c],
-            order=np.asarray(orders, np.int64)[p],
+            order=orders[p],
             covered=covered[p, r, c],
             certain=certain,
             color=frag["color"],
             lo=frag["lo"],
             hi=frag["hi"],
-            reasons=frag["reasons"] | (np.array([prims[i].bound_reason for i in orders], np.uint8)[p] if bound_only
+            reasons=frag["reasons"] | (polys.bound_reason[p] if bound_only
                                        else edge | np.where(optional, FACING, 0).astype(np.uint8)),
             depth=frag["depth"],
             depth_lo=depth_counts_bounds(frag["depth_lo"], frag["depth_err"])[0],
@@ -723,22 +807,23 @@ class Framebuffer:
 
     # -- points ---------------------------------------------------------------------------------
 
-    def _point_fragments(self, prims: Sequence[RasterPrimitive]) -> list[_Fragments]:
-        """§3.3: non-antialiased points, grouped by their rounded size."""
-        groups: dict[tuple[int, ...], list[int]] = {}
-        for order, prim in enumerate(prims):
-            if prim.kind == "point":
-                groups.setdefault(point_widths(prim.point_size), []).append(order)
-        return [self._point_group(prims, orders, sizes) for sizes, orders in groups.items()]
+    def _point_fragments(self, points: Sequence[tuple[int, RasterPrimitive]]) -> list[_Fragments]:
+        """§3.3: non-antialiased points (each with its order in the draw), grouped by their rounded size."""
+        groups: dict[tuple[int, ...], list[tuple[int, RasterPrimitive]]] = {}
+        for order, prim in points:
+            groups.setdefault(point_widths(prim.point_size), []).append((order, prim))
+        return [self._point_group([p for _, p in group], np.array([o for o, _ in group], np.int64), sizes)
+                for sizes, group in groups.items()]
 
-    def _point_group(self, prims: Sequence[RasterPrimitive], orders: list[int], sizes: tuple[int, ...]) -> _Fragments:
-        """Fragments of P points of one rounded size: the square of ``size`` centres, and one ring
-        around it where the square's position is within error of moving by a pixel.  ``sizes``
-        holds the predicted width first, then any other width the rounding rule allows."""
+    def _point_group(self, prims: Sequence[RasterPrimitive], orders: np.ndarray, sizes: tuple[int, ...]) -> _Fragments:
+        """Fragments of P points of one rounded size (orders (P,) their places in the draw): the
+        square of ``size`` centres, and one ring around it where the square's position is within
+        error of moving by a pixel.  ``sizes`` holds the predicted width first, then any other
+        width the rounding rule allows."""
         size = sizes[0]
-        window = np.stack([prims[i].window[0] for i in orders])  # (P, 3)
-        color = np.stack([np.stack([prims[i].color[0], prims[i].color_lo[0], prims[i].color_hi[0]]) for i in orders])
-        error = position_error(window[:, :2], self.rasterizer.subpixel_bits) + np.stack([prims[i].moved() for i in orders])
+        window = np.stack([prim.window[0] for prim in prims])  # (P, 3)
+        color = np.stack([np.stack([prim.color[0], prim.color_lo[0], prim.color_hi[0]]) for prim in prims])
+        error = position_error(window[:, :2], self.rasterizer.subpixel_bits) + np.stack([prim.moved() for prim in prims])
         widest = max(sizes)
         first = np.floor(np.float32(window[:, :2]).astype(np.float64) - (size - 1) / 2).astype(np.int64)  # (P, 2)
         base = np.floor(window[:, :2] - (widest - 1) / 2 - error).astype(np.int64) - 1
@@ -773,10 +858,10 @@ class Framebuffer:
         ).astype(np.uint8)
         depth = window[:, 2] * DEPTH_MAX
         depth_lo, depth_hi = depth_counts_bounds(depth, PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * depth)
-        keys = np.array([_depth_key(prims[i].window) for i in orders], np.int64)
+        keys = _depth_keys(window[:, None, :])
         return _Fragments(
             pixel=py[p, r, c] * self.width + px[p, r, c],
-            order=np.asarray(orders, np.int64)[p],
+            order=orders[p],
             covered=covered[p, r, c],
             certain=certain[p, r, c],
             color=color_to_rgba8(value)[p],
@@ -843,8 +928,20 @@ class Framebuffer:
             self._depth_key[pix] = np.where(must, frags.depth_key[rows], np.where(may, 0, self._depth_key[pix]))
 
 
-#: Odd 64-bit multipliers of the edge hash (FNV-style mixing of the four endpoint coordinates).
-_EDGE_HASH = [np.uint64(m) for m in (0x100000001B3, 0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9)]
+#: Odd 64-bit multipliers of the hash of coordinates (FNV-style mixing, one per column in turn).
+_HASH = [np.uint64(m) for m in (0x100000001B3, 0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9)]
+#: Set apart the depth keys of primitives of varying depth from those of a constant one.
+_XYZ = np.int64(0x5A5A5A5A5A5A5A5A)
+
+
+def _hash_rows(values: np.ndarray) -> np.ndarray:
+    """A 64-bit hash of each row's float64 bits, wrapping: values (P, m); returns (P,) int64."""
+    key = np.zeros(len(values), np.uint64)
+    with np.errstate(over="ignore"):
+        for column in range(values.shape[1]):
+            bits = np.ascontiguousarray(values[:, column], np.float64).view(np.uint64)
+            key = (key ^ bits) * _HASH[column % len(_HASH)]
+    return key.view(np.int64)
 
 
 def _edge_identities(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -859,12 +956,10 @@ def _edge_identities(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarr
     forward = (x < bx) | ((x == bx) & (y < by))
     area = np.sum(x * by - bx * y, axis=1)
     side = np.where(forward, 1, -1) * np.where(area < 0, -1, 1)[:, None]
-    ends = [np.where(forward, x, bx), np.where(forward, y, by), np.where(forward, bx, x), np.where(forward, by, y)]
-    key = np.zeros(x.shape, np.uint64)
-    with np.errstate(over="ignore"):                # a 64-bit hash of the endpoints' bits, wrapping
-        for multiplier, value in zip(_EDGE_HASH, ends):
-            key = (key ^ np.ascontiguousarray(value, np.float64).view(np.uint64)) * multiplier
-    return (key | np.uint64(1)).view(np.int64), side.astype(np.int8)
+    ends = np.stack([np.where(forward, x, bx), np.where(forward, y, by), np.where(forward, bx, x),
+                     np.where(forward, by, y)], axis=-1)
+    key = _hash_rows(ends.reshape(-1, 4)).reshape(x.shape)
+    return key | 1, side.astype(np.int8)
 
 
 def _shared_edges_merged(frags: _Fragments) -> _Fragments:

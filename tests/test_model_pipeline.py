@@ -706,3 +706,26 @@ def test_nonconvex_quad_leaves_its_box_open_and_the_rest_alone() -> None:
     box = (slice(0, 7), slice(0, 7))                                # pixels 0..6: [1, 5] with a margin
     assert np.all(lo[box] == 0) and np.all(hi[box] == 255)
     assert lo[7, 7].tolist() == hi[7, 7].tolist() == [0, 0, 255, 255]
+
+
+def test_primitives_drawn_in_order_across_clipped_and_unclipped() -> None:
+    """§2.6.1 and §4.1: without the depth test, a draw's later triangle overwrites an earlier one
+    where both cover a pixel, whether clipping cuts it or not (the model draws the triangles
+    that need no clipping together and the clipped ones one by one): red A, green B reaching
+    past x = -1 (clipped), blue C, unlit, in a 16-pixel window.  The centre (8.5, 6.5) (NDC
+    (0.0625, -0.1875)) lies in all three: blue; (11.5, 6.5) (NDC (0.4375, -0.1875)) in A and B
+    only: green; (4.5, 2.5) (NDC (-0.4375, -0.6875)) in A only: red."""
+    ctx = Context(16, 16)
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    ctx.glBegin(gl.GL_TRIANGLES)
+    for colour, corners in (((1, 0, 0), [(-0.9, -0.9), (0.9, -0.9), (0.0, 0.9)]),
+                            ((0, 1, 0), [(-2.0, -0.5), (0.5, -0.5), (0.5, 0.5)]),
+                            ((0, 0, 1), [(-0.2, -0.3), (0.3, -0.3), (0.05, 0.3)])):
+        ctx.glColor3f(*colour)
+        for x, y in corners:
+            ctx.glVertex2f(x, y)
+    ctx.glEnd()
+    image = ctx.glReadPixels(0, 0, 16, 16, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
+    assert image[6, 8].tolist() == [0, 0, 255, 255]
+    assert image[6, 11].tolist() == [0, 255, 0, 255]
+    assert image[2, 4].tolist() == [255, 0, 0, 255]
