@@ -398,7 +398,7 @@ class Pipeline:
                    ) -> tuple[np.ndarray, np.ndarray, Polygons]:
         """Every triangle of a draw that needs nothing but the common path, at once: inside the
         view volume (no clipping, §2.12), of finite window coordinates, and of a signed area
-        whose sign rounding cannot change (``Facing.ambiguous``).  Each is flatshaded (§2.14.7),
+        whose sign rounding cannot change (``Facing.ambiguous``) or with a vertex repeated.  Each is flatshaded (§2.14.7),
         faced and culled (§2.14.1, §3.5.1) by masks; one with a vertex repeated covers nothing,
         as in ``_raster_primitive``.  prims: the draw's triangles, P of them; rows: (N, k) the
         vertex rows.  Returns which of the P are done here (P,) bool, the indices (D,) of those
@@ -416,9 +416,10 @@ class Pipeline:
         slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
         with np.errstate(invalid="ignore"):
             ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
-        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & ~ambiguous
         corners = whole[..., CLIP]
         distinct = np.all(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1)
+        # A repeated vertex leaves no area to face either way: such a triangle draws nothing.
+        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & (~ambiguous | ~distinct)
         drawn = np.flatnonzero(done & ~self._culled(front) & distinct)
         use_back = (two_sided & ~front[drawn])[:, None, None]
         face = np.where(use_back, whole[drawn, :, 4 + FACE_COLUMNS:PER_PIXEL], whole[drawn, :, 4:4 + FACE_COLUMNS])
@@ -504,7 +505,7 @@ class Pipeline:
             return self._split_and_clip(whole, attrs, window, use_back, plan)
         if not clipped:
             attrs, window = attrs[order], window[order]
-        primitive = self._raster_primitive(prim.kind, attrs, window, use_back, prim.split_free, plan)
+        primitive = self._raster_primitive(prim.kind, attrs, window, use_back, prim.split_free, plan, clipped=clipped)
         return [primitive] if primitive is not None else []
 
     def _facing(self, window: np.ndarray, moved: np.ndarray | None = None) -> Facing:
@@ -633,23 +634,29 @@ class Pipeline:
             pieces += [(clip_polygon(whole[list(t)]), True) for t in itertools.combinations(range(n), 3) if t not in fan]
         else:                                   # C(n, 3) pieces: the whole range instead
             clipped = _widened_to_range(clipped, whole)
-        prims = [self._raster_primitive("polygon", attrs, self.window(attrs[:, CLIP]), use_back, False, plan, bound_only)
+        prims = [self._raster_primitive("polygon", attrs, self.window(attrs[:, CLIP]), use_back, False, plan, bound_only,
+                                        clipped=True)
                  for attrs, bound_only in pieces]
-        prims.append(self._raster_primitive("polygon", clipped, window, use_back, True, plan, bound_only=True))
+        prims.append(self._raster_primitive("polygon", clipped, window, use_back, True, plan, bound_only=True,
+                                            clipped=True))
         return [prim for prim in prims if prim is not None]
 
     def _raster_primitive(self, kind: str, attrs: np.ndarray, window: np.ndarray, use_back: bool, split_free: bool,
-                          plan: Plan | None, bound_only: bool = False) -> RasterPrimitive | None:
-        """One primitive's vertex rows (n, k), clipped, and their window coordinates (n, 3) as the
-        rasterizer takes them, with the face's colour sum and bounds, and per-pixel inputs when
-        ``plan`` is given.  A vertex that clipping repeated (at a corner of the volume) is dropped;
-        None when fewer than three distinct vertices of a polygon are left (it covers nothing)."""
+                          plan: Plan | None, bound_only: bool = False, clipped: bool = False) -> RasterPrimitive | None:
+        """One primitive's vertex rows (n, k), clipped (``clipped``) or not, and their window
+        coordinates (n, 3) as the rasterizer takes them, with the face's colour sum and bounds,
+        and per-pixel inputs when ``plan`` is given.  None for a polygon with fewer than three
+        distinct vertices (it covers nothing).  A vertex that clipping repeated (at a corner of
+        the volume) is dropped; one that the program repeated is kept: its colour is the
+        colour of the triangles it is a corner of (a cone's apex in a quad of two vertices at
+        one place and two normals takes the colour of the vertex the split gives it)."""
         ctx = self.ctx
         if kind == "polygon":
             distinct = np.any(attrs[:, CLIP] != np.roll(attrs[:, CLIP], 1, axis=0), axis=1)
-            attrs, window = attrs[distinct], window[distinct]
-            if len(attrs) < 3:
+            if np.count_nonzero(distinct) < 3:
                 return None
+            if clipped:
+                attrs, window = attrs[distinct], window[distinct]
         face = _face(attrs, use_back)
         color, color_lo, color_hi = _colour_sum(face)
         shading = None

@@ -685,6 +685,7 @@ class Framebuffer:
         of several; all of the broadcast shape.
         """
         bits = self.rasterizer.subpixel_bits
+        exact_x, exact_y = x, y
         if self.rasterizer.exact_snapping:
             (x, error_x), (y, error_y) = snapped_positions(x, moved, bits), snapped_positions(y, moved, bits)
             error = np.maximum(error_x, error_y)
@@ -702,7 +703,12 @@ class Framebuffer:
             ea, eb = error[..., a], error[..., b]
             edge = sign * ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
             band = ea * (np.abs(cx - bx) + np.abs(cy - by)) + eb * (np.abs(cx - ax) + np.abs(cy - ay)) + 2 * ea * eb
-            inside, sure = edge >= -band, edge > band
+            # An edge whose ends every implementation puts at one place bounds nothing: both snap
+            # to one grid point surely (e = 0), or the program repeated the vertex (the same
+            # window coordinates and error: the same vertex in every implementation).
+            repeated = (exact_x[..., a] == exact_x[..., b]) & (exact_y[..., a] == exact_y[..., b]) & (ea == eb)
+            point = (ax == bx) & (ay == by) & (((ea == 0) & (eb == 0)) | repeated)
+            inside, sure = (edge >= -band) | point, (edge > band) | point
             maybe &= inside
             certain &= sure
             unsure = inside & ~sure

@@ -729,3 +729,30 @@ def test_primitives_drawn_in_order_across_clipped_and_unclipped() -> None:
     assert image[6, 8].tolist() == [0, 0, 255, 255]
     assert image[6, 11].tolist() == [0, 255, 0, 255]
     assert image[2, 4].tolist() == [255, 0, 0, 255]
+
+
+def test_a_vertex_the_program_repeats_keeps_its_colour() -> None:
+    """§2.6.1, §3.5.1: a quad v0 v1 v2 v3 whose v1 and v2 are at one place (a cone's apex with two
+    normals) is a triangle, drawn as the implementation splits the quad.  Split v0-v2 (as
+    llvmpipe's glBegin quads, the prediction's profile) it is (v0, v1, v2), of no area, and
+    (v0, v2, v3): v1's red reaches no pixel, and a centre's colour is the barycentric
+    combination of v0 (blue), v2 (green) and v3 (white) (eq. 3.4 with w = 1).  Split v1-v3 it
+    is (v1, v3, v0), red at the apex: the bound holds that too."""
+    ctx = Context(32, 32)
+    ctx.glDisable(gl.GL_DITHER)
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    corners = [((0, 0, 1), (-0.8, -0.8)), ((1, 0, 0), (0.8, -0.8)), ((0, 1, 0), (0.8, -0.8)), ((1, 1, 1), (0.0, 0.8))]
+    ctx.glBegin(gl.GL_QUADS)
+    for colour, xy in corners:
+        ctx.glColor3f(*colour)
+        ctx.glVertex2f(*xy)
+    ctx.glEnd()
+    image = ctx.glReadPixels(0, 0, 32, 32, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
+    lo, hi = ctx.pixel_bounds(0, 0, 32, 32)
+    window = (np.array([xy for _, xy in corners], np.float32).astype(np.float64) + 1) * 16
+    a, b, c = window[0], window[2], window[3]
+    centre = np.array([24.5, 5.5])
+    weights = np.linalg.solve(np.array([[a[0], b[0], c[0]], [a[1], b[1], c[1]], [1, 1, 1]]), [*centre, 1])
+    expected = np.floor(255 * (weights @ np.array([(0, 0, 1), (0, 1, 0), (1, 1, 1)])) + 0.5)
+    assert image[5, 24, :3].tolist() == expected.tolist()
+    assert hi[5, 24, 0] > 100 >= expected[0]          # the other split's red is possible

@@ -295,3 +295,15 @@ def test_a_black_specular_term_that_overflows_is_undefined(tmp_path: Path) -> No
     assert record["layers"]["vertices"]["verdict"] == "undefined", record["reason"]
     assert record["layers"]["pixels"]["verdict"] in ("pass", "ambiguous"), record["reason"]
     assert record["pixels"]["outside"] == 0 and record["pixels"]["wide"] > 300
+
+
+@pytest.mark.gl
+def test_a_quad_with_its_apex_repeated_is_split_as_given(tmp_path: Path) -> None:
+    """A cone's last stack as GL_QUADS, the apex as v1 and v2 with two slices' normals: llvmpipe
+    splits each quad v0-v2, so the apex pixels take v2's colour.  The model dropped v2 as a
+    vertex clipping repeats and predicted the triangle v0 v1 v3 (1,032 pixels outside)."""
+    case = load_scene(ROOT / "tests" / "data" / "cone-apex-quads.json")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    assert record["verdict"] == "pass", record["reason"]
+    assert record["pixels"]["outside"] == 0 and record["pixels"]["exact"] == record["pixels"]["total"]
