@@ -149,17 +149,29 @@ def is_convex(window_xy: np.ndarray) -> bool:
     of the projected vertices defining its boundary" (and the same rules apply to quads)."""
     edges = np.roll(window_xy, -1, axis=0) - window_xy
     edges = edges[np.any(edges != 0, axis=1)]            # a repeated vertex is no edge
-    if len(edges) < 3:
-        return True
-    following = np.roll(edges, -1, axis=0)
-    cross = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
-    lengths = np.hypot(edges[:, 0], edges[:, 1]) * np.hypot(following[:, 0], following[:, 1])
+    return len(edges) < 3 or bool(_convex_edges(edges))
+
+
+def are_convex(window_xy: np.ndarray) -> np.ndarray:
+    """``is_convex`` of many quads: window_xy (P, 4, 2); returns (P,) bool.  A quad with a vertex
+    repeated has three edges or fewer left, a triangle or less: convex."""
+    edges = np.roll(window_xy, -1, axis=1) - window_xy
+    repeated = np.any(np.all(edges == 0, axis=2), axis=1)
+    with np.errstate(invalid="ignore"):
+        return repeated | _convex_edges(edges)
+
+
+def _convex_edges(edges: np.ndarray) -> np.ndarray:
+    """Whether the closed chains of edges (..., m, 2), none of length 0, turn one way only (or
+    go straight), once around: (...) bool."""
+    following = np.roll(edges, -1, axis=-2)
+    cross = edges[..., 0] * following[..., 1] - edges[..., 1] * following[..., 0]
+    lengths = np.hypot(edges[..., 0], edges[..., 1]) * np.hypot(following[..., 0], following[..., 1])
     turns = np.where(np.abs(cross) <= STRAIGHT * lengths, 0.0, np.sign(cross))
-    if np.any(turns > 0) and np.any(turns < 0):
-        return False
-    heading = np.arctan2(edges[:, 1], edges[:, 0])
-    turning = np.sum(np.angle(np.exp(1j * (np.roll(heading, -1) - heading))))
-    return bool(abs(turning) < 3 * np.pi)                 # 2 pi once around; a star winds 4 pi
+    one_way = ~(np.any(turns > 0, axis=-1) & np.any(turns < 0, axis=-1))
+    heading = np.arctan2(edges[..., 1], edges[..., 0])
+    turning = np.sum(np.angle(np.exp(1j * (np.roll(heading, -1, axis=-1) - heading))), axis=-1)
+    return one_way & (np.abs(turning) < 3 * np.pi)        # 2 pi once around; a star winds 4 pi
 
 
 def is_planar(clip: np.ndarray) -> bool:

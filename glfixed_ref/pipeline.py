@@ -19,7 +19,8 @@ import numpy as np
 
 from . import enums
 from . import matrix as mx
-from .assembly import Assembled, Primitives, area_error, area_errors, assemble, is_convex, is_planar, signed_area, signed_areas
+from .assembly import (Assembled, Primitives, are_convex, area_error, area_errors, assemble, is_convex, is_planar,
+                       signed_area, signed_areas)
 from .clip import clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
@@ -267,7 +268,7 @@ def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _in_order(batched: Polygons, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]
               ) -> list[RasterPrimitive | Polygons]:
     """A draw's raster primitives in primitive order: ``batched``, the polygons drawn together
-    (``Pipeline._triangles``), the primitive indices ``batched_at`` (D,) increasing, and
+    (``Pipeline._batched``), the primitive indices ``batched_at`` (D,) increasing, and
     ``pieces``, each primitive drawn on its own (its index, its raster primitives), in
     increasing order.  The batch is cut only where a piece comes between its polygons."""
     ordered: list[RasterPrimitive | Polygons] = []
@@ -375,17 +376,17 @@ class Pipeline:
             batch.elements, not np.all(inside))
         feedback = ctx.render_mode == enums.GL_FEEDBACK
         prims = assemble(batch.mode, len(batch))
-        batched, batched_at, triangles = np.zeros(len(prims), bool), np.zeros(0, np.int64), None
-        if not feedback and plan is None and prims.kind == "polygon" and prims.indices.shape[1] == 3:
-            batched, batched_at, triangles = self._triangles(prims, rows, inside, back is not None)
+        batched, batched_at, polygons = np.zeros(len(prims), bool), np.zeros(0, np.int64), None
+        if not feedback and plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
+            batched, batched_at, polygons = self._batched(prims, rows, inside, back is not None, quad_from_v1)
         pieces: list[tuple[int, list[RasterPrimitive]]] = []
         nonconvex: list[np.ndarray] = []     # window x, y of each nonconvex polygon drawn
         for k in np.flatnonzero(~batched):
             drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, nonconvex)
             if drawn:
                 pieces.append((int(k), drawn))
-        raster = [piece for _, drawn in pieces for piece in drawn] if triangles is None else \
-            _in_order(triangles, batched_at, pieces)
+        raster = [piece for _, drawn in pieces for piece in drawn] if polygons is None else \
+            _in_order(polygons, batched_at, pieces)
         if not feedback:
             ctx.note_unapplied(UNMODELLED_CAPS)
         if raster:
@@ -394,39 +395,43 @@ class Pipeline:
             for window_xy in nonconvex:
                 ctx.framebuffer.undefined(window_xy)
 
-    def _triangles(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, two_sided: bool
-                   ) -> tuple[np.ndarray, np.ndarray, Polygons]:
-        """Every triangle of a draw that needs nothing but the common path, at once: inside the
-        view volume (no clipping, §2.12), of finite window coordinates, and of a signed area
-        whose sign rounding cannot change (``Facing.ambiguous``) or with a vertex repeated.  Each is flatshaded (§2.14.7),
-        faced and culled (§2.14.1, §3.5.1) by masks; one with a vertex repeated covers nothing,
-        as in ``_raster_primitive``.  prims: the draw's triangles, P of them; rows: (N, k) the
-        vertex rows.  Returns which of the P are done here (P,) bool, the indices (D,) of those
-        drawn, and their Polygons; the caller takes the rest one by one (``_primitive``)."""
+    def _batched(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, two_sided: bool, quad_from_v1: bool
+                 ) -> tuple[np.ndarray, np.ndarray, Polygons]:
+        """Every triangle or quad of a draw that needs nothing but the common path, at once:
+        inside the view volume (no clipping, §2.12), of finite window coordinates, convex
+        (§2.6.1), and of a signed area whose sign rounding cannot change (``Facing.ambiguous``)
+        or with fewer than three distinct vertices (it covers nothing).  Each is flatshaded
+        (§2.14.7), faced and culled (§2.14.1, §3.5.1) by masks and, for GL_QUADS split along
+        v1-v3, taken from v1 (``quad_from_v1``), as ``_primitive`` does one by one.  prims: the
+        draw's P primitives of n = 3 or 4 vertices; rows: (N, k) the vertex rows.  Returns which
+        of the P are done here (P,) bool, the indices (D,) of those drawn, and their Polygons;
+        the caller takes the rest one by one (``_primitive``)."""
         ctx = self.ctx
-        whole = rows[prims.indices]                                               # (P, 3, k)
+        count, n = prims.indices.shape
+        whole = rows[prims.indices]                                               # (P, n, k)
         if ctx.shade_model == enums.GL_FLAT:
             whole[:, :, 4:PER_PIXEL] = rows[prims.provoking, None, 4:PER_PIXEL]
-        count = len(prims)
         clip = whole[..., CLIP].reshape(-1, 4)
-        window = self.window(clip).reshape(count, 3, 3)
-        moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(count, 3)
+        window = self.window(clip).reshape(count, n, 3)
+        moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(count, n)
         area = signed_areas(window[..., :2])
         front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
         slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
         with np.errstate(invalid="ignore"):
             ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
         corners = whole[..., CLIP]
-        distinct = np.all(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1)
-        # A repeated vertex leaves no area to face either way: such a triangle draws nothing.
-        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & (~ambiguous | ~distinct)
-        drawn = np.flatnonzero(done & ~self._culled(front) & distinct)
+        covers = np.count_nonzero(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1) >= 3
+        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & (~ambiguous | ~covers)
+        if n == 4:
+            done &= are_convex(window[..., :2])
+        drawn = np.flatnonzero(done & ~self._culled(front) & covers)
+        order = np.roll(np.arange(n), -1) if quad_from_v1 else np.arange(n)
+        whole, window, moved = whole[drawn][:, order], window[drawn][:, order], moved[drawn][:, order]
         use_back = (two_sided & ~front[drawn])[:, None, None]
-        face = np.where(use_back, whole[drawn, :, 4 + FACE_COLUMNS:PER_PIXEL], whole[drawn, :, 4:4 + FACE_COLUMNS])
+        face = np.where(use_back, whole[..., 4 + FACE_COLUMNS:PER_PIXEL], whole[..., 4:4 + FACE_COLUMNS])
         never = np.zeros(len(drawn), bool)
-        polygons = Polygons(window[drawn], whole[drawn, :, 3], *_colour_sum(face), moved[drawn],
-                            split_free=never, bound_only=never, optional=never,
-                            bound_reason=np.full(len(drawn), SPLIT, np.uint8))
+        polygons = Polygons(window, whole[..., 3], *_colour_sum(face), moved, split_free=never | prims.split_free,
+                            bound_only=never, optional=never, bound_reason=np.full(len(drawn), SPLIT, np.uint8))
         return done, drawn, polygons
 
     def _primitive(self, prim: Assembled, rows: np.ndarray, inside: np.ndarray, front: Lit, back: Lit | None,
