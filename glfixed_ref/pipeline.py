@@ -268,7 +268,7 @@ def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _in_order(batched: Polygons, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]
               ) -> list[RasterPrimitive | Polygons]:
     """A draw's raster primitives in primitive order: ``batched``, the polygons drawn together
-    (``Pipeline._batched``), the primitive indices ``batched_at`` (D,) increasing, and
+    (``Pipeline._batched``), of the primitive indices ``batched_at`` (D,) in order, and
     ``pieces``, each primitive drawn on its own (its index, its raster primitives), in
     increasing order.  The batch is cut only where a piece comes between its polygons."""
     ordered: list[RasterPrimitive | Polygons] = []
@@ -397,14 +397,15 @@ class Pipeline:
 
     def _batched(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, two_sided: bool, quad_from_v1: bool
                  ) -> tuple[np.ndarray, np.ndarray, Polygons]:
-        """Every triangle or quad of a draw that needs nothing but the common path, at once:
-        inside the view volume (no clipping, §2.12), of finite window coordinates, convex
-        (§2.6.1), and of a signed area whose sign rounding cannot change (``Facing.ambiguous``)
-        or with fewer than three distinct vertices (it covers nothing).  Each is flatshaded
+        """Every triangle or quad of a draw that needs no clipping (§2.12), at once: inside the
+        view volume, of finite window coordinates and convex (§2.6.1).  Each is flatshaded
         (§2.14.7), faced and culled (§2.14.1, §3.5.1) by masks and, for GL_QUADS split along
-        v1-v3, taken from v1 (``quad_from_v1``), as ``_primitive`` does one by one.  prims: the
-        draw's P primitives of n = 3 or 4 vertices; rows: (N, k) the vertex rows.  Returns which
-        of the P are done here (P,) bool, the indices (D,) of those drawn, and their Polygons;
+        v1-v3, taken from v1 (``quad_from_v1``), as ``_primitive`` does one by one: one whose
+        area rounding may give either sign (``Facing.ambiguous``) is drawn optionally, and
+        facing the other way bound only, where that way draws it; one with fewer than three
+        distinct vertices covers nothing.  prims: the draw's P primitives of n = 3 or 4
+        vertices; rows: (N, k) the vertex rows.  Returns which of the P are done here (P,)
+        bool, the primitive index of each polygon drawn (D,), increasing, and the Polygons;
         the caller takes the rest one by one (``_primitive``)."""
         ctx = self.ctx
         count, n = prims.indices.shape
@@ -414,6 +415,9 @@ class Pipeline:
         clip = whole[..., CLIP].reshape(-1, 4)
         window = self.window(clip).reshape(count, n, 3)
         moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(count, n)
+        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2))
+        if n == 4:
+            done &= are_convex(window[..., :2])
         area = signed_areas(window[..., :2])
         front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
         slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
@@ -421,17 +425,21 @@ class Pipeline:
             ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
         corners = whole[..., CLIP]
         covers = np.count_nonzero(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1) >= 3
-        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2)) & (~ambiguous | ~covers)
-        if n == 4:
-            done &= are_convex(window[..., :2])
-        drawn = np.flatnonzero(done & ~self._culled(front) & covers)
+        culled, other_culled = self._culled(front), self._culled(~front)
+        predicted = np.flatnonzero(done & covers & ~culled)
+        other = np.flatnonzero(done & covers & ambiguous & ~other_culled & (culled | two_sided))
+        drawn = np.concatenate([predicted, other])
+        alternative = np.arange(len(drawn)) >= len(predicted)
+        sequence = np.lexsort((alternative, drawn))      # each primitive's prediction, then its other facing
+        drawn, alternative = drawn[sequence], alternative[sequence]
         order = np.roll(np.arange(n), -1) if quad_from_v1 else np.arange(n)
         whole, window, moved = whole[drawn][:, order], window[drawn][:, order], moved[drawn][:, order]
-        use_back = (two_sided & ~front[drawn])[:, None, None]
+        use_back = (two_sided & (front[drawn] == alternative))[:, None, None]
         face = np.where(use_back, whole[..., 4 + FACE_COLUMNS:PER_PIXEL], whole[..., 4:4 + FACE_COLUMNS])
-        never = np.zeros(len(drawn), bool)
-        polygons = Polygons(window, whole[..., 3], *_colour_sum(face), moved, split_free=never | prims.split_free,
-                            bound_only=never, optional=never, bound_reason=np.full(len(drawn), SPLIT, np.uint8))
+        polygons = Polygons(window, whole[..., 3], *_colour_sum(face), moved,
+                            split_free=np.full(len(drawn), prims.split_free), bound_only=alternative,
+                            optional=ambiguous[drawn] & ~alternative,
+                            bound_reason=np.where(alternative, FACING, SPLIT).astype(np.uint8))
         return done, drawn, polygons
 
     def _primitive(self, prim: Assembled, rows: np.ndarray, inside: np.ndarray, front: Lit, back: Lit | None,

@@ -426,10 +426,11 @@ def _candidate_triangles(n: int, split_free: bool) -> tuple[np.ndarray, np.ndarr
 
 
 def _box_size(extent: np.ndarray) -> np.ndarray:
-    """Pixels of box to hold a polygon of that extent (with a margin of a pixel either side),
-    rounded up to a multiple of 4 (to a power of two above 32), so that few boxes share a size."""
-    size = np.ceil(extent).astype(np.int64) + 3
-    return np.where(size <= 32, -(-size // 4) * 4, 2 ** np.ceil(np.log2(size)).astype(np.int64))
+    """Pixels of square box to hold a polygon of that extent (P, 2) (with a margin of a pixel
+    either side): the next power of two, at least 4, so that few boxes share a size (each size
+    is one group of array operations); returns (P,)."""
+    size = np.ceil(extent.max(axis=-1)).astype(np.int64) + 3
+    return np.maximum(4, 2 ** np.ceil(np.log2(np.maximum(size, 1))).astype(np.int64))
 
 
 def _in_draw_order(prims: Sequence[RasterPrimitive | Polygons]
@@ -571,13 +572,13 @@ class Framebuffer:
             polys = Polygons.concatenate([p for p, _ in parts])
             orders = np.concatenate([o for _, o in parts])
             xy = polys.window[..., :2]
-            box = _box_size(xy.max(axis=1) - xy.min(axis=1))                 # (P, 2)
+            box = _box_size(xy.max(axis=1) - xy.min(axis=1))                 # (P,)
             keys = np.column_stack([polys.split_free & (n > 3), box, polys.bound_only]).astype(np.int64)
             unique, group = np.unique(keys, axis=0, return_inverse=True)
-            for j, (split_free, bw, bh, bound_only) in enumerate(unique):
+            for j, (split_free, side, bound_only) in enumerate(unique):
                 rows = np.flatnonzero(group.reshape(-1) == j)
-                fragments.append(self._polygon_group(polys.take(rows), orders[rows], n, bool(split_free), int(bw),
-                                                     int(bh), bool(bound_only)))
+                fragments.append(self._polygon_group(polys.take(rows), orders[rows], n, bool(split_free), int(side),
+                                                     int(side), bool(bound_only)))
         return fragments
 
     def _polygon_group(self, polys: Polygons, orders: np.ndarray, n: int, split_free: bool, bw: int, bh: int,
