@@ -56,6 +56,8 @@ from glfixed_ref.plan import Plan, make_plan
 from glfixed_ref.state import Material
 from glfixed_ref.tiers import ENGINES, TIER_NAMES, TIERS, numba_imports
 
+from . import frames
+
 SIZES = (10**3, 10**4, 10**5, 10**6, 10**7)
 QUICK_SIZES = (10**3, 10**4, 10**5)
 #: How many of each size's vertices the driver's feedback colours are compared on.
@@ -401,11 +403,12 @@ def main(out: Path, quick: bool = False) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     table, info = rows(QUICK_SIZES if quick else SIZES)
+    frame_rows = frames.rows(quick)
     info["wall_s"] = round(time.perf_counter() - started, 1)
-    (out / "bench.json").write_text(json.dumps({"machine": info, "rows": table}, indent=1))
-    write_page(out, info, table)
+    (out / "bench.json").write_text(json.dumps({"machine": info, "rows": table, "frames": frame_rows}, indent=1))
+    write_page(out, info, table, frame_rows)
     print(f"wrote {out / 'bench.json'} and {out / 'index.html'} in {info['wall_s']:.0f} s")
-    for line in summary(table):
+    for line in frames.summary(frame_rows) + summary(table):
         print(line)
     return 0
 
@@ -472,9 +475,11 @@ def _linearity(table: list[dict[str, Any]], count: int) -> list[str]:
 
 # --- the page -----------------------------------------------------------------------------------
 
-def write_page(out: Path, info: dict[str, Any], table: list[dict[str, Any]]) -> None:
-    """index.html and its PNG plots: speed against error, and the scaling in vertices and lights
-    (each tier on each engine it has rows of)."""
+def write_page(out: Path, info: dict[str, Any], table: list[dict[str, Any]],
+               frame_rows: Sequence[dict[str, Any]] = ()) -> None:
+    """index.html and its PNG plots: whole frames against the driver (``frames.py``), speed
+    against error, and the scaling in vertices and lights (each tier on each engine it has rows
+    of)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -529,6 +534,7 @@ def write_page(out: Path, info: dict[str, Any], table: list[dict[str, Any]]) -> 
     ax.legend(fontsize=7)
     plots.append(_save(fig, out, "scaling-lights.png"))
     plt.close("all")
+    frame_plots = frames.plots(out, frame_rows, _save) if frame_rows else []
 
     columns = ("scene", "lights", "vertices", "tier", "engine", "model_vps", "gl_vps", "ratio", "max_abs_err",
                "mean_abs_err", "max_lsb_vs_gl", "peak_mib")
@@ -536,12 +542,27 @@ def write_page(out: Path, info: dict[str, Any], table: list[dict[str, Any]]) -> 
     machine_rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in info.items())
     figures = "".join(f'<p><img src="{p}" alt="{p}"></p>' for p in plots)
     notes = "".join(f"<li>{html.escape(line.strip())}</li>" for line in summary(table)[1:])
+    frame_columns = ("scene", "shade", "triangles", "size", "tier", "model_ms", "gl_ms", "ratio", "peak_mib", "covered",
+                     "differ", "outside")
+    frame_body = "\n".join("<tr>" + "".join(f"<td>{html.escape(_cell(r[c]))}</td>" for c in frame_columns) + "</tr>"
+                           for r in frame_rows)
+    frame_notes = "".join(f"<li>{html.escape(line.strip())}</li>" for line in frames.summary(frame_rows))
+    frame_figures = "".join(f'<p><img src="{p}" alt="{p}"></p>' for p in frame_plots)
     page = f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>glfixed bench</title>
 <style>body{{font:14px system-ui,sans-serif;margin:2em;max-width:80em}}table{{border-collapse:collapse}}
 td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}img{{max-width:100%}}</style></head>
-<body><h1>Speed against error</h1>
+<body><h1>Frames</h1>
 <p><a href="../latest/index.html">conformance report</a> &middot; <a href="bench.json">bench.json</a></p>
+<p>What a user waits for: a whole frame (glClear, the draw, glReadPixels; the model also every
+pixel's bound) of a lit sphere, through the model in each tier and through llvmpipe in the same
+run (conformance/frames.py). ratio = model_ms / gl_ms; differ: pixels whose prediction is not the
+driver's byte; outside: the driver's pixels outside the model's bound.</p>
+<ul>{frame_notes}</ul>
+{frame_figures}
+<table><tr>{"".join(f"<th>{c}</th>" for c in frame_columns)}</tr>
+{frame_body}</table>
+<h1>Speed against error</h1>
 <p>The model's tiers (glfixed_ref/tiers.py), each on its engines (numba's kernel, solid; numpy,
 dotted), light the same random vertices as llvmpipe draws as GL_POINTS from vertex arrays
 (64&times;64 viewport, timed with glFinish after a warm-up draw, best of repeated runs; the driver

@@ -14,9 +14,7 @@ process of its own, so that neither slows the other.
 
 Each row gives both times and their ratio, the model's peak memory in the frame (tracemalloc,
 in a frame of its own), and how exact the prediction was: the pixels whose prediction differs
-from the driver's image and the pixels outside the model's bound.  ``cold_start`` times a fresh
-Python process that imports the model and draws one lit frame, once the earlier processes have
-filled numba's on-disk cache.
+from the driver's image and the pixels outside the model's bound.
 """
 
 from __future__ import annotations
@@ -199,35 +197,6 @@ def rows(quick: bool = False, log: Callable[[str], None] = print) -> list[dict[s
     return out
 
 
-COLD_START = """
-import time
-start = time.perf_counter()
-import glfixed_ref as gl
-ctx = gl.Context(64, 64, precision={tier!r})
-ctx.glEnable(gl.GL_LIGHTING); ctx.glEnable(gl.GL_LIGHT0)
-ctx.glBegin(gl.GL_TRIANGLES); ctx.glNormal3f(0, 0, 1)
-ctx.glVertex3f(-1, -1, 0); ctx.glVertex3f(1, -1, 0); ctx.glVertex3f(0, 1, 0); ctx.glEnd()
-ctx.glReadPixels(0, 0, 64, 64, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
-print(time.perf_counter() - start)
-"""
-
-
-def cold_start(log: Callable[[str], None] = print) -> dict[str, float]:
-    """Seconds a fresh process takes to import the model and draw one lit triangle, per tier:
-    the third of three processes, the first two having filled numba's on-disk cache."""
-    root = str(Path(__file__).resolve().parent.parent)
-    env = {**os.environ, "PYTHONPATH": root + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    seconds = {}
-    for tier in TIERS:
-        for _ in range(3):
-            start = time.perf_counter()
-            subprocess.run([sys.executable, "-c", COLD_START.format(tier=tier)], env=env, cwd=root, check=True,
-                           capture_output=True)
-            seconds[tier] = time.perf_counter() - start
-        log(f"cold start {tier:7s} {seconds[tier]:.2f} s (a fresh process: import, context, one lit frame)")
-    return seconds
-
-
 def summary(table: Sequence[dict[str, Any]]) -> list[str]:
     """The frame figures: the 40,000-triangle SMOOTH sphere from arrays at 256 x 256 (or the
     largest arrays frame measured), and time against triangles and against covered pixels."""
@@ -252,3 +221,26 @@ def summary(table: Sequence[dict[str, Any]]) -> list[str]:
             lines.append(f"  {tier} ms by window at {middle} triangles: "
                          + ", ".join(f"{r['size']} px ({r['covered']} covered): {r['model_ms']:.0f}" for r in sizes))
     return lines
+
+
+def plots(out: Path, table: Sequence[dict[str, Any]], save: Callable[[Any, Path, str], str]) -> list[str]:
+    """The bench page's frame plots (PNG names): frame time against triangles, and against the
+    pixels covered, for each tier and llvmpipe (SMOOTH, from arrays)."""
+    from matplotlib import pyplot as plt
+
+    arrays = [r for r in table if r["scene"] == "sphere-arrays" and r["shade"] == "smooth"]
+    middle = len(sphere(10**4)[1]) // 3
+    names = []
+    for axis, label, keep in (("triangles", "triangles (256 x 256)", lambda r: r["size"] == 256),
+                              ("covered", f"pixels covered ({middle} triangles)", lambda r: r["triangles"] == middle)):
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for tier in TIERS:
+            pts = sorted((r for r in arrays if r["tier"] == tier and keep(r)), key=lambda r: r[axis])
+            ax.plot([r[axis] for r in pts], [r["model_ms"] for r in pts], marker="o", label=f"model {tier}")
+        pts = sorted((r for r in arrays if r["tier"] == TIERS[0] and keep(r)), key=lambda r: r[axis])
+        ax.plot([r[axis] for r in pts], [r["gl_ms"] for r in pts], "k--", marker="x", label="llvmpipe")
+        ax.set(xscale="log", yscale="log", xlabel=label, ylabel="ms a frame", title=f"frame time against {axis}")
+        ax.legend(fontsize=7)
+        names.append(save(fig, out, f"frames-{axis}.png"))
+    plt.close("all")
+    return names
