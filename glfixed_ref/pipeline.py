@@ -408,13 +408,10 @@ class Pipeline:
         bool, the primitive index of each polygon drawn (D,), increasing, and the Polygons;
         the caller takes the rest one by one (``_primitive``)."""
         ctx = self.ctx
-        count, n = prims.indices.shape
-        whole = rows[prims.indices]                                               # (P, n, k)
-        if ctx.shade_model == enums.GL_FLAT:
-            whole[:, :, 4:PER_PIXEL] = rows[prims.provoking, None, 4:PER_PIXEL]
-        clip = whole[..., CLIP].reshape(-1, 4)
-        window = self.window(clip).reshape(count, n, 3)
-        moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(count, n)
+        n = prims.indices.shape[1]
+        vertex_window = self.window(rows[:, CLIP])                                # (N, 3), per vertex
+        vertex_moved = self.window_errors(rows[:, CLIP], rows[:, CLIP_ERROR])     # (N,)
+        window, moved, corners = vertex_window[prims.indices], vertex_moved[prims.indices], rows[prims.indices, CLIP]
         done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2))
         if n == 4:
             done &= are_convex(window[..., :2])
@@ -423,7 +420,6 @@ class Pipeline:
         slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
         with np.errstate(invalid="ignore"):
             ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
-        corners = whole[..., CLIP]
         covers = np.count_nonzero(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1) >= 3
         culled, other_culled = self._culled(front), self._culled(~front)
         predicted = np.flatnonzero(done & covers & ~culled)
@@ -433,10 +429,13 @@ class Pipeline:
         sequence = np.lexsort((alternative, drawn))      # each primitive's prediction, then its other facing
         drawn, alternative = drawn[sequence], alternative[sequence]
         order = np.roll(np.arange(n), -1) if quad_from_v1 else np.arange(n)
-        whole, window, moved = whole[drawn][:, order], window[drawn][:, order], moved[drawn][:, order]
+        corner = prims.indices[drawn][:, order]                                   # (D, n) vertex indices
+        # §2.14.7: under GL_FLAT every vertex takes the provoking vertex's colours (both faces).
+        colour_from = (np.broadcast_to(prims.provoking[drawn][:, None], corner.shape)
+                       if ctx.shade_model == enums.GL_FLAT else corner)
         use_back = (two_sided & (front[drawn] == alternative))[:, None, None]
-        face = np.where(use_back, whole[..., 4 + FACE_COLUMNS:PER_PIXEL], whole[..., 4:4 + FACE_COLUMNS])
-        polygons = Polygons(window, whole[..., 3], *_colour_sum(face), moved,
+        face = np.where(use_back, rows[colour_from, 4 + FACE_COLUMNS:PER_PIXEL], rows[colour_from, 4:4 + FACE_COLUMNS])
+        polygons = Polygons(vertex_window[corner], rows[corner, 3], *_colour_sum(face), vertex_moved[corner],
                             split_free=np.full(len(drawn), prims.split_free), bound_only=alternative,
                             optional=ambiguous[drawn] & ~alternative,
                             bound_reason=np.where(alternative, FACING, SPLIT).astype(np.uint8))
