@@ -96,8 +96,7 @@ def compare_queries(scene: dict[str, Any], model: Observation, actual: Observati
         call = scene["queries"][i]
         if model.errors[first_error + i] != 0:
             continue    # an erring query writes nothing (§2.5); the errors layer judges it
-        integer = "Integer" in call[0] or call[0].endswith("iv")
-        if len(want) != len(got) or not _close(np.array(want), np.array(got), integer):
+        if not query_equal(call, want, got):
             mismatches.append({"index": i, "call": call_text(call), "expected": _json_floats(want),
                                "actual": _json_floats(got)})
     detail = {"checked": len(model.queries), "mismatches": mismatches}
@@ -105,6 +104,13 @@ def compare_queries(scene: dict[str, Any], model: Observation, actual: Observati
         first = mismatches[0]
         return LayerResult("fail", f"{first['call']}: expected {first['expected']}, got {first['actual']}", detail)
     return LayerResult("pass", "", detail)
+
+
+def query_equal(call: Sequence[Any], want: Sequence[float], got: Sequence[float]) -> bool:
+    """Whether a query's values ``got`` equal ``want`` within float32 rounding (and 1 for an
+    integer query: glGetIntegerv or an iv form)."""
+    integer = "Integer" in call[0] or call[0].endswith("iv")
+    return len(want) == len(got) and _close(np.array(want), np.array(got), integer)
 
 
 def _close(want: np.ndarray, got: np.ndarray, integer: bool) -> bool:
@@ -127,6 +133,18 @@ def _vertices(items: Sequence[FeedbackItem]) -> np.ndarray:
 #: The known deviations compare_vertices tests exactly (an expectations entry's "alternative").
 FLAT_UNSHADED = "flat-feedback-unshaded"
 PIECE_FACING = "zero-area-piece-facing"
+FREE_Z = "free-feedback-z"
+
+#: The detail key that marks a layer failed by the model's own inconsistency (a prediction
+#: outside its own bound): no known deviation of a driver applies to it.
+MODEL_ERROR = "model_error"
+
+
+def model_error(what: str, count: int, total: int, detail: dict[str, Any]) -> LayerResult:
+    """The fail verdict of a layer where ``count`` of ``total`` predicted values lie outside the
+    model's own [lo, hi]: a model error, whatever the driver did."""
+    return LayerResult("fail", f"model error: {count} of {total} predicted {what} outside the model's own bound",
+                       {**detail, MODEL_ERROR: True})
 
 
 def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequence[str] = ()) -> LayerResult:
@@ -137,9 +155,11 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     fail: FLAT_UNSHADED (each vertex reports its own, not the provoking vertex's colour),
     PIECE_FACING (a zero-area triangle takes the other face's colours: a piece of a split quad,
     or one kept by culling as a back face and lit as a front one; with FLAT_UNSHADED, each
-    vertex that face's own colour).
+    vertex that face's own colour), FREE_Z (a polygon's feedback z is free: vertices of polygons
+    match by x and y alone).
     Returns xfail when they explain every failing vertex, xpass when the flat one was
-    distinguishable but the driver followed the spec.
+    distinguishable but the driver followed the spec; fail, marked MODEL_ERROR, when a predicted
+    colour lies outside its own bound.
     """
     assert model.observation.feedback is not None and actual.feedback is not None
     # The predicted items, then those GL may return besides (polygons whose facing is within
@@ -166,13 +186,18 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
         return LayerResult("pass", "no vertices", detail)
     lo = np.array([r.lo for r in records])
     hi = np.array([r.hi for r in records])
+    # The prediction inside its own bound (its float32 feedback value within COLOR_SLACK).
+    own_outside = ((mv[:, 3:] < lo - COLOR_SLACK) | (mv[:, 3:] > hi + COLOR_SLACK)).any(axis=1)
+    if own_outside.any():
+        return model_error("vertex colours", int(own_outside.sum()), len(mv), detail)
     flat_alternative = FLAT_UNSHADED in alternatives
     # The colours a GL vertex may carry, to tell apart model items at the same positions: its
     # bound, and under the flat alternative also the vertex's own colour.
     nothing = np.full(4, np.nan)
     own_lo = np.array([nothing if r.unflat_lo is None or not flat_alternative else r.unflat_lo for r in records])
     own_hi = np.array([nothing if r.unflat_hi is None or not flat_alternative else r.unflat_hi for r in records])
-    match, kind = _match_items(items, actual.feedback, mv, np.fmin(lo, own_lo), np.fmax(hi, own_hi))
+    match, kind = _match_items(items, actual.feedback, mv, np.fmin(lo, own_lo), np.fmax(hi, own_hi),
+                               FREE_Z in alternatives)
     matched = kind == _AT_VERTEX
     inside = kind == _INSIDE
     # Every vertex of the model's primitives must come back, but for those of zero-area polygons
@@ -249,7 +274,7 @@ def _item_rows(items: Sequence[FeedbackItem]) -> list[tuple[str, int, int]]:
 
 
 def _match_items(model_items: Sequence[FeedbackItem], gl_items: Sequence[FeedbackItem],
-                 mv: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                 mv: np.ndarray, lo: np.ndarray, hi: np.ndarray, free_z: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Match GL's feedback items to the model's in order.  GL may split a model polygon into
     several triangles, so each GL item is matched to a model item, from the current one on (then
     from the start), that holds all its vertices: each at one of that item's vertices (kind
@@ -257,7 +282,7 @@ def _match_items(model_items: Sequence[FeedbackItem], gl_items: Sequence[Feedbac
     first row).  Where several items hold them at their vertices (neighbours in a strip share
     positions, with other colours where their facings differ, and clipping makes vertices closer
     than the tolerance) the one whose colour ranges (lo, hi: (n, 4) per model row) hold the most
-    of GL's colours is taken, the first of those.
+    of GL's colours is taken, the first of those.  free_z: polygons match by x and y alone.
 
     Returns (model row per GL vertex, -1 where none; kind per GL vertex).
     """
@@ -277,7 +302,8 @@ def _match_items(model_items: Sequence[FeedbackItem], gl_items: Sequence[Feedbac
         order = np.roll(np.arange(len(model_rows)), -pointer)
         holds = (model_kinds == kind) & np.all(box_lo <= gl_xy.min(axis=0), axis=1) & np.all(box_hi >= gl_xy.max(axis=0), axis=1)
         candidates = [int(j) for j in order[holds[order]]]
-        found = _best_fit(gv[start:end], mv, lo, hi, model_rows, candidates, kind == "polygon")
+        found = _best_fit(gv[start:end], mv, lo, hi, model_rows, candidates, kind == "polygon",
+                          free_z and kind == "polygon")
         if found is not None:
             j, rows, how = found
             m_start = model_rows[j][1]
@@ -288,15 +314,15 @@ def _match_items(model_items: Sequence[FeedbackItem], gl_items: Sequence[Feedbac
 
 
 def _best_fit(gl: np.ndarray, mv: np.ndarray, lo: np.ndarray, hi: np.ndarray, model_rows: list[tuple[str, int, int]],
-              candidates: list[int], polygon: bool) -> tuple[int, np.ndarray, np.ndarray] | None:
+              candidates: list[int], polygon: bool, free_z: bool = False) -> tuple[int, np.ndarray, np.ndarray] | None:
     """Of the candidate model items that hold all of ``gl``'s vertices (at their own vertices,
     or for polygons inside), the one with the most of them at its vertices, then the most of
     those in their colour ranges, then the most distinct vertices matched, then the least
-    distance, then the first: (item, rows, kinds), or None."""
+    distance, then the first: (item, rows, kinds), or None.  free_z: any depth matches."""
     best, best_key = None, None
     for j in candidates:
         start, end = model_rows[j][1], model_rows[j][2]
-        fit = _fit(gl, mv[start:end], lo[start:end], hi[start:end], polygon)
+        fit = _fit(gl, mv[start:end], lo[start:end], hi[start:end], polygon, free_z)
         if fit is None:
             continue
         at = fit[1] == _AT_VERTEX
@@ -339,11 +365,11 @@ def with_repeats(items: Sequence[FeedbackItem], covered: np.ndarray) -> np.ndarr
 
 
 def _fit(gl: np.ndarray, model: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-         polygon: bool) -> tuple[np.ndarray, np.ndarray] | None:
+         polygon: bool, free_z: bool = False) -> tuple[np.ndarray, np.ndarray] | None:
     """How GL vertices (k, 7) fit a model item's vertices (n, 7), whose colour ranges are lo, hi
-    (n, 4), or None if one does not."""
+    (n, 4), or None if one does not.  free_z: any depth matches."""
     dxy = np.abs(gl[:, None, :2] - model[None, :, :2]).max(axis=2)
-    dz = np.abs(gl[:, None, 2] - model[None, :, 2])
+    dz = np.zeros_like(dxy) if free_z else np.abs(gl[:, None, 2] - model[None, :, 2])
     near = (dxy <= POSITION_TOLERANCE) & (dz <= DEPTH_TOLERANCE)
     # The nearest of the model's vertices within tolerance, to 1/1000 px; of those the one whose
     # colour range GL's colour is nearest (0 inside it), then the one nearest in colour: a vertex
@@ -357,7 +383,7 @@ def _fit(gl: np.ndarray, model: np.ndarray, lo: np.ndarray, hi: np.ndarray,
     how = np.where(near.any(axis=1), _AT_VERTEX, _NONE)
     if polygon:
         for k in np.flatnonzero(how == _NONE):
-            if _in_polygon(gl[k, :3], model[:, :3]):
+            if _in_polygon(gl[k, :3], model[:, :3], free_z):
                 how[k] = _INSIDE
     if np.any(how == _NONE):
         return None
@@ -377,8 +403,9 @@ def _polygon_color_ranges(items: Sequence[FeedbackItem], lo: np.ndarray, hi: np.
     return range_lo, range_hi
 
 
-def _in_polygon(point: np.ndarray, polygon: np.ndarray) -> bool:
-    """Whether a window point (3,) lies in a convex window polygon (n, 3), within tolerance."""
+def _in_polygon(point: np.ndarray, polygon: np.ndarray, free_z: bool = False) -> bool:
+    """Whether a window point (3,) lies in a convex window polygon (n, 3), within tolerance
+    (free_z: in x and y)."""
     xy = polygon[:, :2]
     edges = np.roll(xy, -1, axis=0) - xy
     rel = point[:2] - xy
@@ -387,7 +414,7 @@ def _in_polygon(point: np.ndarray, polygon: np.ndarray) -> bool:
     distance = cross / length
     in_xy = bool(np.all(distance >= -POSITION_TOLERANCE) or np.all(distance <= POSITION_TOLERANCE))
     z = polygon[:, 2]
-    return in_xy and bool(z.min() - DEPTH_TOLERANCE <= point[2] <= z.max() + DEPTH_TOLERANCE)
+    return in_xy and (free_z or bool(z.min() - DEPTH_TOLERANCE <= point[2] <= z.max() + DEPTH_TOLERANCE))
 
 
 def _on_clip_boundary(gv: np.ndarray, viewport: Sequence[float], depth_range: Sequence[float]) -> np.ndarray:
@@ -477,7 +504,9 @@ def pixel_figures(counts: dict[str, Any]) -> str:
 
 
 def compare_pixels(model: ModelRun, actual: Observation) -> tuple[LayerResult, PixelCounts]:
-    """Every pixel inside the model's [lo, hi]; exact where it equals the prediction."""
+    """Every pixel inside the model's [lo, hi]; exact where it equals the prediction.  A
+    prediction outside its own [lo, hi] (so also one that differs from a bound admitting one
+    value) fails the layer, marked MODEL_ERROR, whatever the driver did."""
     counts = PixelCounts()
     if model.unmodelled:
         return LayerResult("skip", "the model does not render " + ", ".join(model.unmodelled)), counts
@@ -486,6 +515,12 @@ def compare_pixels(model: ModelRun, actual: Observation) -> tuple[LayerResult, P
     got, want, lo, hi = actual.pixels, model.observation.pixels, model.pixel_lo, model.pixel_hi
     if got.shape != want.shape:
         return LayerResult("fail", f"pixels of shape {got.shape}, expected {want.shape}"), counts
+    own_outside = ~((want >= lo) & (want <= hi)).all(axis=2)
+    if own_outside.any():
+        ys, xs = np.nonzero(own_outside)
+        first = [{"x": int(x), "y": int(y), "expected": want[y, x].tolist(), "lo": lo[y, x].tolist(),
+                  "hi": hi[y, x].tolist()} for y, x in list(zip(ys, xs))[:WORST_SHOWN]]
+        return model_error("pixels", int(own_outside.sum()), int(own_outside.size), {"first_outside": first}), counts
     inside = ((got >= lo) & (got <= hi)).all(axis=2)
     exact = (got == want).all(axis=2)
     reasons = model.pixel_reasons if model.pixel_reasons is not None else np.zeros(inside.shape, np.uint8)

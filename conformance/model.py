@@ -6,7 +6,7 @@ breakdown of every feedback vertex, and the per-pixel bounds of the framebuffer.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Sequence
 
 import numpy as np
@@ -87,6 +87,7 @@ class ModelRun:
     vertex_records: one per feedback vertex, in buffer order (None for pass-through tokens).
     optional_items, optional_records: polygons the prediction culls that GL may return facing
         the other way (``Pipeline.optional_feedback``), and their vertices' records.
+    shading: the ``Context.shading`` it ran with.
     pixel_lo, pixel_hi: (h, w, 4) uint8.  pixel_reasons: (h, w) uint8 flags of raster.py.
     """
 
@@ -100,6 +101,46 @@ class ModelRun:
     depth_range: list[float] = field(default_factory=lambda: [0.0, 1.0])        # likewise
     optional_items: list[FeedbackItem] = field(default_factory=list)
     optional_records: list[VertexRecord] = field(default_factory=list)
+    shading: str = "gouraud"
+
+
+#: The colour bounds of a VertexRecord that a hull widens, in (lo, hi) pairs.
+_RECORD_BOUNDS = (("lo", "hi"), ("unflat_lo", "unflat_hi"), ("opposite_lo", "opposite_hi"),
+                  ("opposite_unflat_lo", "opposite_unflat_hi"))
+
+
+def _hull_record(records: Sequence[VertexRecord]) -> VertexRecord:
+    """The first record with each colour bound widened to hold those of all ``records`` (one
+    vertex as several runs of a scene saw it)."""
+    first, changes = records[0], {}
+    for lo, hi in _RECORD_BOUNDS:
+        los, his = [getattr(r, lo) for r in records], [getattr(r, hi) for r in records]
+        if all(v is not None for v in los + his):
+            changes[lo], changes[hi] = np.min(los, axis=0), np.max(his, axis=0)
+    return replace(first, **changes, reasons=int(np.bitwise_or.reduce([r.reasons for r in records])))
+
+
+def hull_run(runs: Sequence[ModelRun]) -> ModelRun | None:
+    """The first run (its prediction) with bounds that hold those of every run of ``runs``: each
+    feedback vertex's colour bounds and each pixel's [lo, hi].  None where the runs' feedback
+    vertices or framebuffers do not line up one to one (the runs must differ in colours only)."""
+    first = runs[0]
+    records = [first.vertex_records, *(r.vertex_records for r in runs[1:])]
+    optional = [first.optional_records, *(r.optional_records for r in runs[1:])]
+    if any(len(r) != len(records[0]) or [x is None for x in r] != [x is None for x in records[0]] for r in records):
+        return None
+    if any(len(r) != len(optional[0]) for r in optional):
+        return None
+    changes: dict[str, Any] = {
+        "vertex_records": [None if group[0] is None else _hull_record(group) for group in zip(*records)],
+        "optional_records": [_hull_record(group) for group in zip(*optional)]}
+    if first.pixel_lo is not None:
+        if any(r.pixel_lo is None or r.pixel_lo.shape != first.pixel_lo.shape for r in runs):
+            return None
+        changes["pixel_lo"] = np.min([r.pixel_lo for r in runs], axis=0)
+        changes["pixel_hi"] = np.max([r.pixel_hi for r in runs], axis=0)
+        changes["pixel_reasons"] = np.bitwise_or.reduce([r.pixel_reasons for r in runs])
+    return replace(first, **changes)
 
 
 def run_model(scene: dict[str, Any], passes: Sequence[str] = PASSES, precision: str = "float64",
@@ -110,4 +151,4 @@ def run_model(scene: dict[str, Any], passes: Sequence[str] = PASSES, precision: 
     observation = run_scene(executor, scene, passes)
     return ModelRun(observation, executor.records, executor.pixel_lo, executor.pixel_hi,
                     executor.pixel_reasons, executor.unmodelled, executor.viewport, executor.depth_range,
-                    executor.optional_items, executor.optional_records)
+                    executor.optional_items, executor.optional_records, shading)

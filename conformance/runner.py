@@ -17,7 +17,7 @@ import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 from xml.etree import ElementTree
@@ -26,9 +26,10 @@ import numpy as np
 
 from . import expectations
 from .backends import BACKENDS
-from .compare import (UNEXPECTED, LayerResult, PixelCounts, add_pixel_counts, compare_errors, compare_pixels,
-                      compare_queries, compare_vertices, json_float, worst)
-from .model import ModelRun, run_model
+from .compare import (MODEL_ERROR, UNEXPECTED, LayerResult, PixelCounts, add_pixel_counts, compare_errors,
+                      compare_pixels, compare_queries, compare_vertices, json_float, query_equal, worst)
+from .expectations.alternatives import ALTERNATIVES
+from .model import ModelRun, hull_run, run_model
 from .observation import Observation
 from .scene import Case, decode
 from .worker import PassResult, Worker
@@ -123,6 +124,7 @@ def evaluate_case(case: Case, backend: str, run_gl: Callable[[dict[str, Any], tu
     counts = None
     if pixel_obs is not None:
         layers["pixels"], counts = compare_pixels(model, pixel_obs)
+    _judge_alternatives(case, model, layers, feedback_obs, pixel_obs, expected)
     _apply_expectations(case, layers, expected)
     if not case.defined:
         for layer in layers.values():
@@ -164,9 +166,76 @@ def json_safe(value: Any) -> Any:
     return value
 
 
+def _judge_alternatives(case: Case, model: ModelRun, layers: dict[str, LayerResult],
+                        feedback_obs: Observation | None, pixel_obs: Observation | None,
+                        expected: expectations.Expectations) -> None:
+    """Each failed layer (not a model error) that the deviations matching it with an alternative
+    of ``ALTERNATIVES`` explain becomes xfail: it passes against their alternative (the errors
+    or queries they free, or the hull of the spec's bounds and those of the model's runs of
+    their scenes).  A layer that fails against the alternative too stays a fail, its reason
+    saying so."""
+    for name, layer in layers.items():
+        deviations = [d for d in expected.matching(case, name) if d.alternative in ALTERNATIVES]
+        if layer.verdict != "fail" or layer.detail.get(MODEL_ERROR) or not deviations:
+            continue
+        observed = pixel_obs if name == "pixels" else feedback_obs
+        if observed is None:
+            continue
+        judged = _against_alternatives(case, model, name, observed, deviations, expected)
+        names = ", ".join(d.name for d in deviations)
+        if judged is not None and judged.verdict in ("pass", "ambiguous", "xfail"):
+            layer.reason = (f"known deviation {names}: {'; '.join(d.observed for d in deviations)} "
+                            f"(frees: {' '.join(d.frees for d in deviations)}) ({layer.reason})")
+            layer.verdict = "xfail"
+        else:
+            layer.reason = f"{layer.reason}; beyond what known deviation {names} frees"
+
+
+def _against_alternatives(case: Case, model: ModelRun, layer: str, observed: Observation,
+                          deviations: Sequence[expectations.Deviation],
+                          expected: expectations.Expectations) -> LayerResult | None:
+    """``layer`` judged against the alternatives of ``deviations`` together (None where their
+    scenes' model runs do not line up with the case's)."""
+    free = [ALTERNATIVES[d.alternative] for d in deviations if d.alternative]
+    if layer == "errors":
+        errors = list(model.observation.errors)
+        for alternative in free:
+            for i, code in (alternative.errors(case.scene["setup"] + case.scene["queries"] + case.scene["draw"])
+                            if alternative.errors else {}).items():
+                errors[i] = code if observed.errors[i] == code else errors[i]
+        return compare_errors(case.scene, replace(model.observation, errors=errors), observed)
+    runs = [model, *(run_model(decode(alt, case.id), shading=model.shading, rasterizer=expected.rasterizer)
+                     for alternative in free if alternative.scenes for alt in alternative.scenes(case.scene))]
+    if layer == "queries":
+        queries = list(model.observation.queries)
+        for alternative in free:
+            for i, value in (alternative.queries(case.scene) if alternative.queries else {}).items():
+                if value is None or query_equal(case.scene["queries"][i], value, observed.queries[i]):
+                    queries[i] = observed.queries[i]
+        for i, call in enumerate(case.scene["queries"]):
+            queries[i] = next((r.observation.queries[i] for r in runs
+                               if query_equal(call, r.observation.queries[i], observed.queries[i])), queries[i])
+        return compare_queries(case.scene, replace(model.observation, queries=queries), observed)
+    hull = hull_run(runs)
+    if hull is None:
+        return None
+    if layer == "vertices":
+        exact = [d.alternative for d in expected.matching(case, "vertices") if d.alternative
+                 and d.alternative not in ALTERNATIVES]
+        return compare_vertices(hull, observed, exact)
+    return compare_pixels(hull, observed)[0]
+
+
 def _apply_expectations(case: Case, layers: dict[str, LayerResult], expected: expectations.Expectations) -> None:
     for name, layer in layers.items():
         for deviation in expected.matching(case, name):
+            if layer.detail.get(MODEL_ERROR):
+                break             # the model's own error: no deviation of the driver explains it
+            if deviation.alternative in ALTERNATIVES:
+                if layer.verdict == "pass" and deviation.names(case) and "pass" not in deviation.status:
+                    layer.reason = f"known deviation {deviation.name} did not occur"
+                    layer.verdict = "xpass"
+                continue          # judged by _judge_alternatives
             if deviation.alternative or (not deviation.run and layer.verdict == "xfail"):
                 continue          # already judged: exactly (compare_vertices) or not run
             if layer.verdict == "pass" and ("pass" in deviation.status or not deviation.names(case)):

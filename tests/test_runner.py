@@ -181,10 +181,25 @@ def test_a_back_material_between_begin_and_end_is_mesas_known_deviation(face: st
     ([["glMaterialfv", "GL_FRONT", "GL_DIFFUSE", [1, 0, 0, 1]], ["glColor4f", 0, 1, 0, 1], ["glEnable", "GL_COLOR_MATERIAL"]],
      "color-material-enabled-after-material"),
     ([["glMaterialfv", "GL_FRONT", "GL_DIFFUSE", [1, 0, 0, 1]], ["glEnable", "GL_COLOR_MATERIAL"], ["glColor4f", 0, 1, 0, 1]], None),
-    ([["glVertex4f", 0, 0, 0, 2]], "vertex-w-not-one"),
-    ([["glVertex4fv", [0, 0, 0, 1]]], None),
+    ([["glVertex4f", 0, 0, 0, 2]], None),
+    ([["glEnable", "GL_LIGHTING"], ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0, 0, 1, 1]], ["glVertex4f", 0, 0, 0, 2]],
+     ["vertex-w-not-one", "lighting-enabled"]),
+    ([["glEnable", "GL_LIGHTING"], ["glLightModeli", "GL_LIGHT_MODEL_LOCAL_VIEWER", 1], ["glVertex4f", 0, 0, 0, 2]],
+     ["vertex-w-not-one", "lighting-enabled"]),
+    ([["glEnable", "GL_LIGHTING"], ["glVertex4f", 0, 0, 0, 2]], "lighting-enabled"),
+    ([["glEnable", "GL_LIGHTING"], ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0, 0, 1, 1]], ["glVertex4fv", [0, 0, 0, 1]]],
+     "lighting-enabled"),
     ([["glPointSize", 2.5]], "wide-points"),
-    ([["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.5]], "zero-shininess-attenuated"),
+    ([["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.5, 0.5, 0.5, 1]], ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.5]],
+     "zero-shininess-attenuated"),
+    ([["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.5]], None),
+    ([["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.5, 0.5, 0.5, 1]], ["glLightf", "GL_LIGHT1", "GL_LINEAR_ATTENUATION", 0.5]],
+     None),
+    ([["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.5, 0.5, 0.5, 1]], ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.0]],
+     None),
+    ([["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.5, 0.5, 0.5, 1]], ["glLightfv", "GL_LIGHT0", "GL_SPECULAR", [0, 0, 0, 1]],
+      ["glLightf", "GL_LIGHT0", "GL_SPOT_CUTOFF", 30.0]], None),
+    ([["glMaterialf", "GL_FRONT", "GL_SHININESS", 5.0], ["glColor4f", 0, 1, 0, 1], ["glEnable", "GL_COLOR_MATERIAL"]], None),
     ([["glLightf", "GL_LIGHT0", "GL_SPOT_CUTOFF", 30.0], ["glMaterialf", "GL_FRONT", "GL_SHININESS", 5.0]], None),
     ([["glPushAttrib", "GL_ENABLE_BIT"], ["glDisable", "GL_LIGHT0"], ["glPopAttrib"]], "pop-attrib-incomplete"),
     ([["glPushAttrib", 0xFFFFFFFF], ["glColor4f", 0, 1, 0, 1], ["glPopAttrib"]], "pop-attrib-incomplete"),
@@ -199,12 +214,14 @@ def test_a_back_material_between_begin_and_end_is_mesas_known_deviation(face: st
     ([["glEnable", "GL_POLYGON_OFFSET_FILL"], ["glPolygonOffset", 1.0, 1.0]], "polygon-offset-enabled"),
     ([["glPolygonOffset", 1.0, 1.0]], None),
 ])
-def test_each_trigger_reads_its_calls(setup: list, trigger: str | None) -> None:
+def test_each_trigger_reads_its_calls(setup: list, trigger: str | list[str] | None) -> None:
     """Each trigger of ``expectations.TRIGGERS`` fires on the calls that reveal its deviation
-    (in this order, before points are drawn), and no other fires on these calls."""
+    (in this order, before points are drawn), and no other fires on these calls: none where the
+    deviation cannot change a byte (no specular material or light, w != 1 with no positional
+    light or local viewer, shininess is no tracked parameter)."""
     calls = [*setup, ["glBegin", "GL_POINTS"], ["glVertex3f", 0, 0, 0], ["glEnd"]]
     fired = [name for name, fires in expectations.TRIGGERS.items() if fires(calls)]
-    assert fired == ([trigger] if trigger else [])
+    assert fired == (trigger if isinstance(trigger, list) else [trigger] if trigger else [])
 
 
 def test_rasterizer_profiles_of_the_backends() -> None:

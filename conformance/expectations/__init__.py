@@ -4,8 +4,12 @@ One reviewed JSON file per backend (``osmesa-llvmpipe.json``, ...), each entry n
 deviation, the layer it affects, the cases it applies to (id globs, optional tags), the spec's
 words and what the driver was seen to do.  A matching layer that fails (or crashes or times
 out, where ``status`` says so) becomes ``xfail``; one that passes although the deviation was
-expected becomes ``xpass``.  Entries with ``"alternative"`` name a deviation the comparison can
-test precisely (see ``compare.compare_vertices``), so that only cases that exhibit it count.
+expected becomes ``xpass``.  Every entry says in ``"frees"`` which terms, vertices, pixels, errors
+or queries the deviation changes, and names in ``"alternative"`` how the comparison tests exactly
+that: one of ``alternatives.ALTERNATIVES`` (the model's runs of the scene as the deviation
+changes it, whose bounds widen the spec's: a difference beyond them fails the case), or one of
+the two that ``compare.compare_vertices`` tests itself; only an entry with ``"run": false``
+(a pass that is not run) has none.
 A backend that runs the same driver as another names it in ``"same_as"`` and inherits its list.
 ``"rasterizer"``: the profile of ``glfixed_ref.raster.RASTERIZERS`` the model's pixel prediction
 follows for this driver (inherited through ``"same_as"``); a backend without one, a GPU the
@@ -34,6 +38,7 @@ from glfixed_ref.enums import BY_NAME
 from glfixed_ref.state import GL_MAX_LIGHTS
 
 from ..scene import Case
+from . import alternatives
 
 HERE = Path(__file__).parent
 
@@ -50,6 +55,7 @@ class Deviation:
     alternative: str | None = None  # a deviation compare.py tests exactly
     run: bool = True                # False: a known crash or hang, not rerun unless asked
     when: str | None = None         # the TRIGGERS entry that names the calls causing it
+    frees: str = ""                 # what the deviation changes, which the alternative frees
 
     def names(self, case: Case) -> bool:
         """Whether ``case``'s id matches one of ``cases``."""
@@ -76,59 +82,56 @@ def _wide_points(calls: Sequence[Sequence[Any]]) -> bool:
     return sized and any(c[0] in ("glBegin", "glDrawArrays", "glDrawElements") and c[1:2] == ["GL_POINTS"] for c in calls)
 
 
+def _lit_by_position(calls: Sequence[Sequence[Any]]) -> bool:
+    """Lighting enabled with a positional light or the local viewer: the eye position of a vertex
+    then enters the lighting equation (VP_pli, h_i and the attenuation of §2.14.1)."""
+    positional = any(str(c[0]).startswith("glLight") and c[2:3] == ["GL_POSITION"] and str(c[0]).endswith("v")
+                     and c[3][3] != 0 for c in calls)
+    local = any(str(c[0]).startswith("glLightModel") and c[1] == "GL_LIGHT_MODEL_LOCAL_VIEWER" and c[2] != 0
+                for c in calls)
+    return ["glEnable", "GL_LIGHTING"] in calls and (positional or local)
+
+
 def _vertex_w_not_one(calls: Sequence[Sequence[Any]]) -> bool:
-    """A vertex with w other than 1: glVertex4* (v too), or a 4-component vertex array."""
-    def w(call: Sequence[Any]) -> Any:
-        return call[1][3] if str(call[0]).endswith("v") else call[4]
-    return any((str(c[0]).startswith("glVertex4") and w(c) != 1) or (c[0] == "glVertexPointer" and c[1] == 4) for c in calls)
-
-
-#: The vector parameters each scalar setter (glLightf, glMaterialf, glLightModelf and their i
-#: forms) must reject with GL_INVALID_ENUM (§2.14.2).
-_VECTOR_PNAMES = {"glLight": {"GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR", "GL_POSITION", "GL_SPOT_DIRECTION"},
-                  "glMaterial": {"GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR", "GL_EMISSION", "GL_AMBIENT_AND_DIFFUSE",
-                                 "GL_COLOR_INDEXES"},
-                  "glLightModel": {"GL_LIGHT_MODEL_AMBIENT"}}
+    """A vertex with w other than 1 (glVertex4*, or an array draw of a 4-component vertex array
+    holding one), lit by a positional light or the local viewer."""
+    return bool(alternatives.vertex_w_not_one(calls)) and _lit_by_position(calls)
 
 
 def _scalar_form_of_vector_pname(calls: Sequence[Sequence[Any]]) -> bool:
     """glLightf/i, glMaterialf/i or glLightModelf/i with a vector parameter."""
-    def pname(call: Sequence[Any]) -> Any:
-        return call[1] if str(call[0]).startswith("glLightModel") else call[2:3] and call[2]
-    return any(str(c[0])[:-1] in _VECTOR_PNAMES and str(c[0])[-1] in "fi" and pname(c) in _VECTOR_PNAMES[str(c[0])[:-1]]
-               for c in calls)
+    return any(alternatives.scalar_form_target(c) for c in calls)
 
 
-def _sets_current_color(name: str) -> bool:
+def sets_current_color(name: str) -> bool:
     """Whether the entry point ``name`` is a glColor form (not glColorMaterial, glColorMask or
     glColorPointer)."""
     return name.startswith("glColor") and name not in ("glColorMaterial", "glColorMask", "glColorPointer")
 
 
 def _color_material_enabled_after_material(calls: Sequence[Sequence[Any]]) -> bool:
-    """glMaterial, then glColor, then glEnable(GL_COLOR_MATERIAL), and a vertex (or the queries,
-    at the end of the setup) before the next glColor."""
-    material = colored = armed = False
-    for call in calls:
-        name = str(call[0])
-        if name.startswith("glMaterial"):
-            material, colored = True, False
-        elif _sets_current_color(name):
-            colored, armed = material, False
-        elif name == "glEnable" and call[1:2] == ["GL_COLOR_MATERIAL"] and colored:
-            armed = True
-        elif armed and (name.startswith("glVertex") and name != "glVertexPointer" or name in ("glDrawArrays", "glDrawElements", "glArrayElement")):
-            return True
-    return armed
+    """glMaterial of a parameter that glColorMaterial's mode tracks, then glColor, then
+    glEnable(GL_COLOR_MATERIAL), and a vertex (or the queries, at the end of the setup) before
+    the next glColor."""
+    def vertex_between(start: int, end: int | None) -> bool:
+        return end is None or any(alternatives.is_vertex(c) for c in calls[start:end])
+    return any(vertex_between(enable, color) for enable, color in alternatives.stale_enables(list(calls)))
 
 
 def _zero_shininess_attenuated(calls: Sequence[Sequence[Any]]) -> bool:
-    """Shininess 0 (never set, or set to 0) with a light's attenuation or spot cutoff set."""
+    """Shininess 0 (never set, or set to 0), a specular material (a glMaterial(GL_SPECULAR) with
+    a non-zero red, green or blue, or glColorMaterial(.., GL_SPECULAR)), and a light whose
+    attenuation or spot cutoff is set to other than its default and whose specular colour is
+    not black (light 0's is white by default, §6.2)."""
     shininess = [c[3] for c in calls if str(c[0]).startswith("glMaterial") and c[2:3] == ["GL_SHININESS"]]
-    factors = any(str(c[0]).startswith("glLight") and c[2:3] in (["GL_CONSTANT_ATTENUATION"], ["GL_LINEAR_ATTENUATION"],
-                                                                ["GL_QUADRATIC_ATTENUATION"], ["GL_SPOT_CUTOFF"])
-                  for c in calls)
-    return factors and (not shininess or 0 in shininess)
+    specular_material = any((str(c[0]) == "glMaterialfv" and c[2] == "GL_SPECULAR" and any(c[3][:3]))
+                            or (c[0] == "glColorMaterial" and c[2:3] == ["GL_SPECULAR"]) for c in calls)
+
+    def specular_light(light: str) -> bool:
+        values = [c[3] for c in calls if c[0] == "glLightfv" and c[1] == light and c[2] == "GL_SPECULAR"]
+        return any(any(v[:3]) for v in values) if values else light == "GL_LIGHT0"
+    lights = alternatives.zero_shininess_lights(calls)
+    return (not shininess or 0 in shininess) and specular_material and any(specular_light(x) for x in lights)
 
 
 def _back_material_in_primitive(calls: Sequence[Sequence[Any]]) -> bool:
@@ -149,17 +152,20 @@ def _enum(value: Any) -> Any:
 _LIGHTS = range(BY_NAME["GL_LIGHT0"], BY_NAME["GL_LIGHT0"] + GL_MAX_LIGHTS)
 
 
-def _changes_what_pop_may_keep(call: Sequence[Any], mask: int) -> bool:
-    """Whether ``call`` changes state that Mesa's glPopAttrib may leave as changed, for a push
-    of ``mask``: a GL_LIGHTi enable (enable or lighting group), a material (lighting group), the
-    current colour or normal (current group)."""
-    name = str(call[0])
-    light_enable = name in ("glEnable", "glDisable") and _enum(call[1]) in _LIGHTS
-    material = name.startswith("glMaterial")
-    current = _sets_current_color(name) or (name.startswith("glNormal") and name != "glNormalPointer")
-    return bool((light_enable and mask & (BY_NAME["GL_ENABLE_BIT"] | BY_NAME["GL_LIGHTING_BIT"]))
-                or (material and mask & BY_NAME["GL_LIGHTING_BIT"])
-                or (current and mask & BY_NAME["GL_CURRENT_BIT"]))
+def pop_may_keep(call: Sequence[Any], mask: Any) -> str | None:
+    """Which state Mesa's glPopAttrib may leave as changed ``call`` changes, for a push of
+    ``mask``: "light-enable" (a GL_LIGHTi enable; enable or lighting group), "material"
+    (lighting group), "current" (the current colour or normal; current group); else None."""
+    name, mask = str(call[0]), int(_enum(mask))
+    if (name in ("glEnable", "glDisable") and _enum(call[1]) in _LIGHTS
+            and mask & (BY_NAME["GL_ENABLE_BIT"] | BY_NAME["GL_LIGHTING_BIT"])):
+        return "light-enable"
+    if name.startswith("glMaterial") and mask & BY_NAME["GL_LIGHTING_BIT"]:
+        return "material"
+    if ((sets_current_color(name) or (name.startswith("glNormal") and name != "glNormalPointer"))
+            and mask & BY_NAME["GL_CURRENT_BIT"]):
+        return "current"
+    return None
 
 
 def _pop_attrib_incomplete(calls: Sequence[Sequence[Any]]) -> bool:
@@ -174,8 +180,13 @@ def _pop_attrib_incomplete(calls: Sequence[Sequence[Any]]) -> bool:
                 return True
         else:
             for entry in pushed:
-                entry[1] = entry[1] or _changes_what_pop_may_keep(call, entry[0])
+                entry[1] = entry[1] or pop_may_keep(call, entry[0]) is not None
     return False
+
+
+def _lighting_enabled(calls: Sequence[Sequence[Any]]) -> bool:
+    """glEnable(GL_LIGHTING)."""
+    return ["glEnable", "GL_LIGHTING"] in calls
 
 
 def _blend_destination_saturate(calls: Sequence[Sequence[Any]]) -> bool:
@@ -205,6 +216,7 @@ TRIGGERS: dict[str, Callable[[Sequence[Sequence[Any]]], bool]] = {
     "pop-attrib-incomplete": _pop_attrib_incomplete,
     "blend-destination-saturate": _blend_destination_saturate,
     "polygon-offset-enabled": _polygon_offset_enabled,
+    "lighting-enabled": _lighting_enabled,
 }
 
 
@@ -231,12 +243,24 @@ def load(backend: str) -> Expectations:
     inherited = [d for d in parent.deviations if d.name not in data.get("except", ())] if parent else []
     deviations = inherited + [Deviation(name=d["name"], layer=d["layer"], cases=tuple(d["cases"]), spec=d["spec"],
                             observed=d["observed"], tags=tuple(d.get("tags", ())),
-                            status=tuple(d.get("status", ("fail",))), alternative=d.get("alternative"),
-                            run=d.get("run", True),
+                            status=tuple(d.get("status", ("fail",))),
+                            alternative=_alternative(path, d.get("alternative")),
+                            run=d.get("run", True), frees=d["frees"],
                             when=_trigger(path, d.get("when")))
                   for d in data["deviations"]]
     rasterizer = data.get("rasterizer", parent.rasterizer if parent else "generic")
     return Expectations(backend, deviations, data.get("exact_share_min"), rasterizer)
+
+
+#: The alternatives ``compare.compare_vertices`` tests itself (flat feedback, facing, feedback z).
+COMPARED_IN_VERTICES = ("flat-feedback-unshaded", "zero-area-piece-facing", "free-feedback-z")
+
+
+def _alternative(path: Path, name: str | None) -> str | None:
+    if name is not None and name not in alternatives.ALTERNATIVES and name not in COMPARED_IN_VERTICES:
+        raise ValueError(f"{path}: unknown alternative {name!r}; use one of "
+                         f"{sorted([*alternatives.ALTERNATIVES, *COMPARED_IN_VERTICES])}")
+    return name
 
 
 def _trigger(path: Path, name: str | None) -> str | None:

@@ -1,0 +1,422 @@
+"""What each known deviation frees, as the model can compute it: the deviation's alternative.
+
+An expectations entry's ``"alternative"`` names one of ``ALTERNATIVES`` (or one of the two that
+``compare.compare_vertices`` tests itself).  An alternative is what the driver may do instead of
+the spec, and no more:
+
+- ``scenes(scene)``: scenes (JSON form) that differ from the case's only in what the deviation
+  changes; the model runs each, and the vertices and pixels layers take the hull of the spec's
+  bound and theirs (``runner``).  A colour freed over an interval is freed by two scenes at its
+  ends: the spec's, and one with the term at the other end (a light's specular colour 0), or
+  one clamping the freed channels to 0 and one to 1 (an emission of -FREE or +FREE, which the
+  clamp of §2.14.8 takes to 0 or 1 whatever else the colour holds).  Lit colours are monotone
+  in each term and interpolation is a convex combination (§3.5.1), so every colour between the
+  ends lies in the hull.
+- ``errors(calls)``: {index of a call in setup + queries + draw: the error code GL may give
+  there instead};
+- ``queries(scene)``: {index of a query: the values it may return instead, or None for any}.
+
+A layer that fails against the spec's bound and passes against the alternative's is xfail; one
+that fails against both fails: the difference is beyond the deviation's reach.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+from dataclasses import dataclass
+from typing import Any, Callable, Sequence
+
+#: An emission that the clamp of §2.14.8 takes to 1 (and its negative to 0) whatever the other
+#: terms are (each is at most a few units: colours and factors of [0, 1] times 8 lights).
+FREE = 1.0e6
+
+Call = list[Any]
+Scene = dict[str, Any]
+
+_VERTEX_CALLS = ("glDrawArrays", "glDrawElements", "glArrayElement")
+_FACES = {"GL_FRONT": ("GL_FRONT",), "GL_BACK": ("GL_BACK",), "GL_FRONT_AND_BACK": ("GL_FRONT", "GL_BACK")}
+_ATTENUATION = {"GL_CONSTANT_ATTENUATION": 1.0, "GL_LINEAR_ATTENUATION": 0.0, "GL_QUADRATIC_ATTENUATION": 0.0,
+                "GL_SPOT_CUTOFF": 180.0}
+
+
+@dataclass(frozen=True)
+class Alternative:
+    """What a deviation frees (see the module's docstring); None where it frees nothing there."""
+
+    scenes: Callable[[Scene], list[Scene]] | None = None
+    errors: Callable[[Sequence[Call]], dict[int, int]] | None = None
+    queries: Callable[[Scene], dict[int, Any]] | None = None
+
+
+def is_vertex(call: Sequence[Any]) -> bool:
+    """Whether a call emits vertices: glVertex* (not glVertexPointer) or an array draw."""
+    name = str(call[0])
+    return (name.startswith("glVertex") and name != "glVertexPointer") or name in _VERTEX_CALLS
+
+
+def _sections(scene: Scene, transform: Callable[[list[Call]], list[Call]]) -> Scene:
+    """``scene`` with ``transform`` applied to its setup followed by its draw (the queries stay
+    between them; ``transform`` keeps the setup's length marker ``["__draw__"]`` in place)."""
+    calls = transform([*scene["setup"], ["__draw__"], *scene["draw"]])
+    cut = calls.index(["__draw__"])
+    return {**copy.deepcopy(scene), "setup": calls[:cut], "draw": calls[cut + 1:]}
+
+
+# --- emission: tracked per face, to clamp chosen channels of a face's lit colour ---------------
+
+def _emission_calls(emission: dict[str, list[float]], faces: Sequence[str], channels: Sequence[int],
+                    sign: float) -> list[Call]:
+    """glMaterialfv(face, GL_EMISSION, ..) for each face: its emission ``emission[face]`` with
+    ``channels`` (indices of r, g, b) at sign * FREE."""
+    calls = []
+    for face in faces:
+        value = list(emission[face])
+        for c in channels:
+            value[c] = sign * FREE
+        calls.append(["glMaterialfv", face, "GL_EMISSION", value])
+    return calls
+
+
+def _tracks_emission(call: Sequence[Any]) -> bool:
+    return call[0] == "glColorMaterial" and call[2:3] == ["GL_EMISSION"]
+
+
+def _freeing_from(calls: list[Call], start: Callable[[int, Call], tuple[str, ...] | None],
+                  channels: Sequence[int], sign: float) -> list[Call] | None:
+    """``calls`` with the ``channels`` of the lit colours of a face clamped to sign's end from the
+    first call for which ``start(i, call)`` names faces on: an emission set after that call and
+    kept so (later glMaterial(GL_EMISSION) calls keep those channels at the end).  None where
+    glColorMaterial tracks the emission (the current colour would override it)."""
+    if any(_tracks_emission(c) for c in calls):
+        return None
+    emission = {"GL_FRONT": [0.0, 0.0, 0.0, 1.0], "GL_BACK": [0.0, 0.0, 0.0, 1.0]}
+    freed: tuple[str, ...] = ()
+    out: list[Call] = []
+    for i, call in enumerate(calls):
+        if call[0] == "glMaterialfv" and call[2] == "GL_EMISSION" and call[1] in _FACES:
+            for face in _FACES[call[1]]:
+                emission[face] = [float(v) for v in call[3]]
+            out.append(call)
+            out.extend(_emission_calls(emission, freed, channels, sign))
+            continue
+        out.append(call)
+        faces = start(i, call)
+        if faces:
+            freed = tuple(sorted(set(freed) | set(faces)))
+            out.extend(_emission_calls(emission, freed, channels, sign))
+    return out
+
+
+def _both_ends(scene: Scene, start: Callable[[int, Call], tuple[str, ...] | None],
+               channels: Sequence[int]) -> list[Scene]:
+    """The scenes with ``channels`` freed from ``start`` on (``_freeing_from``) at 0 and at 1."""
+    scenes = []
+    for sign in (-1.0, 1.0):
+        calls = _freeing_from([*scene["setup"], ["__draw__"], *scene["draw"]], start, channels, sign)
+        if calls is None:
+            return []
+        scenes.append(_sections(scene, lambda _, calls=calls: calls))
+    return scenes
+
+
+# --- the alternatives ---------------------------------------------------------------------------
+
+def _vertex_w(call: Sequence[Any]) -> Any:
+    """The w of a glVertex4* call (1 for other vertex calls)."""
+    name = str(call[0])
+    if not name.startswith("glVertex4"):
+        return 1
+    return call[1][3] if name.endswith("v") else call[4]
+
+
+def vertex_w_not_one(calls: Sequence[Call]) -> list[int]:
+    """Indices of the calls that emit vertices with w != 1: glVertex4*, or an array draw while a
+    4-component vertex array is set."""
+    four = False
+    rows = []
+    for i, call in enumerate(calls):
+        if call[0] == "glVertexPointer":
+            four = call[1] == 4 and any(v[3] != 1 for v in call[4])
+        if (str(call[0]).startswith("glVertex4") and _vertex_w(call) != 1) or (four and call[0] in _VERTEX_CALLS):
+            rows.append(i)
+    return rows
+
+
+def _free_w_vertices(scene: Scene) -> list[Scene]:
+    """vertex-w-ignored frees the RGB of each vertex with w != 1 (lit at (x, y, z) instead of
+    (x/w, y/w, z/w), §2.14.1): that vertex (or array draw) at an emission of -FREE, then +FREE,
+    both faces, the emission restored after it."""
+    calls = [*scene["setup"], ["__draw__"], *scene["draw"]]
+    if any(_tracks_emission(c) for c in calls):
+        return []
+    rows = set(vertex_w_not_one(calls))
+    scenes = []
+    for sign in (-1.0, 1.0):
+        emission = {"GL_FRONT": [0.0, 0.0, 0.0, 1.0], "GL_BACK": [0.0, 0.0, 0.0, 1.0]}
+        out: list[Call] = []
+        for i, call in enumerate(calls):
+            if call[0] == "glMaterialfv" and call[2] == "GL_EMISSION" and call[1] in _FACES:
+                for face in _FACES[call[1]]:
+                    emission[face] = [float(v) for v in call[3]]
+            if i in rows:
+                out += [*_emission_calls(emission, ("GL_FRONT", "GL_BACK"), (0, 1, 2), sign), call,
+                        *_emission_calls(emission, ("GL_FRONT", "GL_BACK"), (), sign)]
+            else:
+                out.append(call)
+        scenes.append(_sections(scene, lambda _, out=out: out))
+    return scenes
+
+
+def zero_shininess_lights(calls: Sequence[Call]) -> set[str]:
+    """The lights whose attenuation or spot cutoff some call sets to other than its default."""
+    return {c[1] for c in calls if str(c[0]).startswith("glLight") and not str(c[0]).startswith("glLightModel")
+            and c[2] in _ATTENUATION and c[3] != _ATTENUATION[c[2]]}
+
+
+def _free_specular(scene: Scene) -> list[Scene]:
+    """zero-shininess-attenuated frees the specular term of each light it names (anywhere from 0
+    to its spec value): the scene with those lights' GL_SPECULAR black."""
+    lights = zero_shininess_lights([*scene["setup"], *scene["draw"]])
+
+    def black(calls: list[Call]) -> list[Call]:
+        out = [["glLightfv", light, "GL_SPECULAR", [0.0, 0.0, 0.0, 1.0]] for light in sorted(lights)]
+        return out + [c for c in calls if not (str(c[0]).startswith("glLight") and c[1] in lights
+                                              and c[2:3] == ["GL_SPECULAR"])]
+    return [_sections(scene, black)]
+
+
+def tracked_by_color_material(call: Sequence[Any], mode: str) -> bool:
+    """Whether a glMaterial call sets a parameter that glColorMaterial's ``mode`` tracks."""
+    pname = call[2]
+    if mode == "GL_AMBIENT_AND_DIFFUSE":
+        return pname in ("GL_AMBIENT", "GL_DIFFUSE", "GL_AMBIENT_AND_DIFFUSE")
+    return pname == mode or (pname == "GL_AMBIENT_AND_DIFFUSE" and mode in ("GL_AMBIENT", "GL_DIFFUSE"))
+
+
+def stale_enables(calls: Sequence[Call]) -> list[tuple[int, int | None]]:
+    """(index of a glEnable(GL_COLOR_MATERIAL), index of the next glColor or None) for each enable
+    that follows a glMaterial of a tracked parameter and then a glColor (the
+    color-material-enabled-after-material trigger), each with vertices or the end before that
+    next glColor."""
+    from . import sets_current_color    # imported late: the package imports this module
+    mode, material, colored = "GL_AMBIENT_AND_DIFFUSE", False, False
+    found: list[tuple[int, int | None]] = []
+    armed: int | None = None
+    for i, call in enumerate(calls):
+        name = str(call[0])
+        if name == "glColorMaterial":
+            mode = call[2]
+        elif name.startswith("glMaterial") and tracked_by_color_material(call, mode):
+            material, colored = True, False
+        elif sets_current_color(name):
+            if armed is not None:
+                found.append((armed, i))
+                armed = None
+            colored = material
+        elif name == "glEnable" and call[1:2] == ["GL_COLOR_MATERIAL"] and colored:
+            armed = i
+    if armed is not None:
+        found.append((armed, None))
+    return found
+
+
+def _deferred_enable(scene: Scene) -> list[Scene]:
+    """color-material-enable-keeps-material: the material keeps its glMaterial value until the
+    next glColor, as if glEnable(GL_COLOR_MATERIAL) came just before that glColor."""
+    def defer(calls: list[Call]) -> list[Call]:
+        moves = stale_enables(calls)
+        out: list[Call] = []
+        for i, call in enumerate(calls):
+            if any(i == enable for enable, _ in moves):
+                continue
+            if any(i == color for _, color in moves):
+                out.append(["glEnable", "GL_COLOR_MATERIAL"])
+            out.append(call)
+        return out
+    return [_sections(scene, defer)]
+
+
+def _back_color_material_faces(i: int, call: Call) -> tuple[str, ...] | None:
+    return ("GL_BACK",) if call[0] == "glColorMaterial" and call[1] == "GL_BACK" else None
+
+
+def _free_back_green_blue(scene: Scene) -> list[Scene]:
+    """back-color-material frees the green and blue of the back colours from
+    glColorMaterial(GL_BACK, ..) on (llvmpipe gives 0 there, §2.14.3 the tracked colour's)."""
+    return _both_ends(scene, _back_color_material_faces, (1, 2))
+
+
+def _material_in_primitive_faces(scene: Scene) -> Callable[[int, Call], tuple[str, ...] | None]:
+    inside = [False]
+
+    def start(i: int, call: Call) -> tuple[str, ...] | None:
+        inside[0] = call[0] == "glBegin" or (inside[0] and call[0] != "glEnd")
+        if inside[0] and str(call[0]).startswith("glMaterial") and call[1] in ("GL_BACK", "GL_FRONT_AND_BACK"):
+            return ("GL_FRONT", "GL_BACK") if call[1] == "GL_FRONT_AND_BACK" else ("GL_BACK",)
+        return None
+    return start
+
+
+def _free_material_in_primitive(scene: Scene) -> list[Scene]:
+    """back-material-in-primitive frees the green and blue of the faces a glMaterial(GL_BACK or
+    GL_FRONT_AND_BACK) between glBegin and glEnd names, from the glBegin of that primitive on
+    (llvmpipe's come out wrong at every vertex of it, those before the call too)."""
+    calls = [*scene["setup"], ["__draw__"], *scene["draw"]]
+    start = _material_in_primitive_faces(scene)
+    faces_at = {i: start(i, c) for i, c in enumerate(calls)}
+    begin = 0
+    begins: dict[int, tuple[str, ...]] = {}
+    for i, call in enumerate(calls):
+        if call[0] == "glBegin":
+            begin = i
+        if faces_at[i]:
+            begins[begin] = tuple(sorted(set(begins.get(begin, ())) | set(faces_at[i] or ())))
+    return _both_ends(scene, lambda i, call: begins.get(i), (1, 2))
+
+
+#: The vector parameters each scalar setter (glLightf, glMaterialf, glLightModelf and their i
+#: forms) must reject with GL_INVALID_ENUM (§2.14.2).
+VECTOR_PNAMES = {"glLight": {"GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR", "GL_POSITION", "GL_SPOT_DIRECTION"},
+                 "glMaterial": {"GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR", "GL_EMISSION", "GL_AMBIENT_AND_DIFFUSE",
+                                "GL_COLOR_INDEXES"},
+                 "glLightModel": {"GL_LIGHT_MODEL_AMBIENT"}}
+
+
+def scalar_form_target(call: Sequence[Any]) -> tuple[str, ...] | None:
+    """(setter, target..., pname) of glLightf/i, glMaterialf/i or glLightModelf/i given a vector
+    parameter, or None for any other call."""
+    name = str(call[0])
+    setter = name[:-1]
+    if setter not in VECTOR_PNAMES or name[-1] not in "fi":
+        return None
+    if setter == "glLightModel":
+        return (setter, call[1]) if call[1] in VECTOR_PNAMES[setter] else None
+    return (setter, call[1], call[2]) if len(call) > 2 and call[2] in VECTOR_PNAMES[setter] else None
+
+
+def _scalar_form_errors(calls: Sequence[Call]) -> dict[int, int]:
+    """scalar-form-of-vector-pname frees the error of each such call: GL_NO_ERROR there."""
+    return {i: 0 for i, call in enumerate(calls) if scalar_form_target(call)}
+
+
+_QUERY_OF = {"glGetLightfv": "glLight", "glGetLightiv": "glLight", "glGetMaterialfv": "glMaterial",
+             "glGetMaterialiv": "glMaterial"}
+
+
+def _scalar_form_queries(scene: Scene) -> dict[int, Any]:
+    """... and any value of the queries of the parameter such a call set (it reads past the
+    value); a face GL_FRONT_AND_BACK sets both faces."""
+    targets = set()
+    for call in scene["setup"]:
+        target = scalar_form_target(call)
+        if target and target[0] == "glMaterial":
+            targets |= {("glMaterial", face, target[2]) for face in _FACES.get(target[1], (target[1],))}
+        elif target:
+            targets.add(target)
+    freed = {}
+    for i, query in enumerate(scene["queries"]):
+        setter = _QUERY_OF.get(query[0], "glLightModel" if query[1:2] == ["GL_LIGHT_MODEL_AMBIENT"] else None)
+        key = (setter, *query[1:3]) if setter != "glLightModel" else (setter, query[1])
+        if key in targets:
+            freed[i] = None
+    return freed
+
+
+def _free_after_scalar_form(scene: Scene) -> list[Scene]:
+    """... and the RGB of both faces' lit colours after it (the parameter's value is what lies
+    past the scalar: any value)."""
+    return _both_ends(scene, lambda i, call: ("GL_FRONT", "GL_BACK") if scalar_form_target(call) else None,
+                      (0, 1, 2))
+
+
+def _blend_saturate_errors(calls: Sequence[Call]) -> dict[int, int]:
+    """blend-destination-saturate frees the error of glBlendFunc(.., GL_SRC_ALPHA_SATURATE):
+    GL_NO_ERROR."""
+    return {i: 0 for i, c in enumerate(calls) if c[0] == "glBlendFunc" and c[2:3] == ["GL_SRC_ALPHA_SATURATE"]}
+
+
+def _blend_saturate_queries(scene: Scene) -> dict[int, Any]:
+    """... and GL_BLEND_DST after it reads back GL_SRC_ALPHA_SATURATE (0x0308)."""
+    if not _blend_saturate_errors(scene["setup"]):
+        return {}
+    return {i: [0x0308] for i, q in enumerate(scene["queries"]) if q[1:2] == ["GL_BLEND_DST"]}
+
+
+#: The pushes' groups whose state Mesa 22.3.6's glPopAttrib may keep as changed, and the calls
+#: that change that state (expectations.changes_what_pop_may_keep names the same).
+_KEPT_KINDS = ("light-enable", "material", "current")
+
+
+def _pop_kept(scene: Scene) -> list[Scene]:
+    """pop-attrib-incomplete frees which of the light enables, materials and current colour and
+    normal changed inside a push a glPopAttrib restores: for each non-empty choice of those
+    kinds, the scene with that kind's calls made inside the push repeated after its pop."""
+    from . import pop_may_keep
+    scenes = []
+    for r in range(1, len(_KEPT_KINDS) + 1):
+        for kinds in itertools.combinations(_KEPT_KINDS, r):
+            def keep(calls: list[Call], kinds: tuple[str, ...] = kinds) -> list[Call]:
+                out: list[Call] = []
+                pushed: list[tuple[int, list[Call]]] = []
+                for call in calls:
+                    out.append(call)
+                    if call[0] == "glPushAttrib":
+                        pushed.append((call[1], []))
+                    elif call[0] == "glPopAttrib" and pushed:
+                        _, changed = pushed.pop()
+                        out.extend(changed)
+                    else:
+                        for mask, changed in pushed:
+                            if pop_may_keep(call, mask) in kinds:
+                                changed.append(call)
+                return out
+            scenes.append(_sections(scene, keep))
+    return scenes
+
+
+def _unlit(scene: Scene) -> list[Scene]:
+    """glsl-perpixel-feedback-unlit frees the feedback colours to the unlit current colour: the
+    scene without lighting (§2.14: with lighting off the colour is the current colour)."""
+    return [_sections(scene, lambda calls: [c for c in calls if c != ["glEnable", "GL_LIGHTING"]])]
+
+
+def _shifted_points(scene: Scene) -> list[Scene]:
+    """wide-points-shifted frees a wide point's position by one pixel in x or y (softpipe's are
+    drawn one off): each point draw with the viewport moved by (dx, dy), |dx| + |dy| = 1."""
+    scenes = []
+    for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        def shift(calls: list[Call], dx: int = dx, dy: int = dy) -> list[Call]:
+            viewport = [0, 0, *scene["size"]]
+            out: list[Call] = []
+            points = False
+            for call in calls:
+                if call[0] == "glViewport":
+                    viewport = list(call[1:5])
+                starts = (call[0] == "glBegin" and call[1] == "GL_POINTS") or (
+                    call[0] in ("glDrawArrays", "glDrawElements") and call[1] == "GL_POINTS")
+                if starts:
+                    out.append(["glViewport", viewport[0] + dx, viewport[1] + dy, viewport[2], viewport[3]])
+                    points = True
+                out.append(call)
+                if points and (call[0] == "glEnd" or call[0] in ("glDrawArrays", "glDrawElements")):
+                    out.append(["glViewport", *viewport])
+                    points = False
+            return out
+        scenes.append(_sections(scene, shift))
+    return scenes
+
+
+ALTERNATIVES: dict[str, Alternative] = {
+    "free-w-vertices": Alternative(scenes=_free_w_vertices),
+    "free-specular": Alternative(scenes=_free_specular),
+    "deferred-color-material": Alternative(scenes=_deferred_enable),
+    "free-back-green-blue": Alternative(scenes=_free_back_green_blue),
+    "free-material-in-primitive": Alternative(scenes=_free_material_in_primitive),
+    "scalar-form-accepted": Alternative(scenes=_free_after_scalar_form, errors=_scalar_form_errors,
+                                        queries=_scalar_form_queries),
+    "blend-saturate-accepted": Alternative(errors=_blend_saturate_errors, queries=_blend_saturate_queries),
+    "pop-kept": Alternative(scenes=_pop_kept),
+    "unlit-feedback": Alternative(scenes=_unlit),
+    "shifted-points": Alternative(scenes=_shifted_points),
+}
