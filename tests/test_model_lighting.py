@@ -499,3 +499,26 @@ def test_all_terms_together() -> None:
                 + att * spot * (mat_a[c] * m(0.2) + n_vp * mat_d[c] * m(ld) + spec * mat_s[c] * m(ls))
                 for c, (e, ld, ls) in enumerate(zip((0.05, 0, 0), (1, 0.5, 1), (1, 1, 0.5)))]
     assert lit(ctx, n, v) == f32([float(x) for x in expected] + [0.7])
+
+
+@pytest.mark.parametrize("light, direction, vertex", [
+    ((0, 0, 2, 1), (0, 0, -1), (0, 0, 0)),           # straight down onto the vertex
+    ((0.25, 0.5, 3, 1), (0, 0, -2), (0.25, 0.5, -1)),  # VP = (0, 0, 4)/4, s_dl = (0, 0, -2)/2: exact
+    ((0.5, 0, 0, 1), (-1, 0, 0), (-0.5, 0, 0)),      # along -x
+])
+def test_a_vertex_exactly_on_the_axis_of_a_cutoff_0_spot_is_inside(light: Sequence[float], direction: Sequence[float],
+                                                                     vertex: Sequence[float]) -> None:
+    """§2.14.1: spot_i = 0 where -VP_pli . ŝ_dli < cos(c_rli), else (-VP_pli . ŝ_dli)^s_rli.
+    Here VP and ŝ_dl are axis vectors, so the dot is exactly 1 = cos 0: the vertex is inside a
+    cutoff-0 cone and lit, spot_i = 1^0 = 1.  A unit diffuse light and a material diffuse of
+    0.5 with n . VP = 1 give exactly d_cm d_cl = 0.5 (all else black); a vertex beside the axis
+    (0.01 off in y) is outside and black."""
+    ctx = dark()
+    ctx.glLightfv(gl.GL_LIGHT0, gl.GL_POSITION, light)
+    ctx.glLightfv(gl.GL_LIGHT0, gl.GL_SPOT_DIRECTION, direction)
+    ctx.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, 0.0)
+    ctx.glLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE, (1, 1, 1, 1))
+    ctx.glMaterialfv(gl.GL_FRONT, gl.GL_DIFFUSE, (0.5, 0.5, 0.5, 1))
+    normal = [-c / np.linalg.norm(direction) for c in direction]
+    assert lit(ctx, normal, vertex) == f32([0.5, 0.5, 0.5, 1])
+    assert lit(ctx, normal, (vertex[0], vertex[1] + 0.01, vertex[2])) == f32([0, 0, 0, 1])

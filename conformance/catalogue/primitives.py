@@ -216,9 +216,17 @@ def hard_cases() -> list[Case]:
     ]
 
 
+def _unlit_line_case(primitive: str) -> Case:
+    """Unlit lines of rainbow colours: their feedback vertices carry the current colour (§2.14:
+    lighting off), a layer softpipe runs (its feedback pass crashes only when lit)."""
+    return case("primitive", f"unlit-{primitive}", setup=[], draw=immediate(mesh(primitive).with_colors(rainbow())),
+                lighting=False, description=f"unlit {primitive} with a colour per vertex (feedback only)")
+
+
 def cases() -> list[Case]:
     """The primitive family."""
     return [*_cross_cases(), *_vector_form_cases(), *_attribute_form_cases(),
+            *(_unlit_line_case(primitive) for primitive in ("lines", "line-strips", "line-loops")),
             *(_point_size_case("primitive", size) for size in (1.0, 2.0, 3.0, 3.6)),
             *(_many_sided_case("primitive", f"polygon-{count}-radius-{radius:g}-flat", count, radius, "flat")
               for count, radius in _MANY_SIDED)]

@@ -157,6 +157,28 @@ def attenuation() -> list[Case]:
                 description=f"attenuation ({k0}, {k1}, {k2}) with the light {d} above the surface",
             )
             n += 1
+    # The same under a specular material (shininess 20), where the attenuation scales the
+    # highlight too (§2.14.1: att_i multiplies the ambient, diffuse and specular terms).
+    for term, (k0, k1, k2) in ATTENUATION_TERMS.items():
+        for d in (0.5, 2.0):
+            cases += _pair(
+                "attenuation", f"{term}-distance-{_g(d)}-specular", n,
+                setup=[
+                    ["glEnable", "GL_LIGHT0"],
+                    ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0.2, 0.1, d, 1.0]],
+                    ["glLightf", "GL_LIGHT0", "GL_CONSTANT_ATTENUATION", k0],
+                    ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", k1],
+                    ["glLightf", "GL_LIGHT0", "GL_QUADRATIC_ATTENUATION", k2],
+                    ["glLightModelfv", "GL_LIGHT_MODEL_AMBIENT", [0.0, 0.0, 0.0, 1.0]],
+                    ["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.6, 0.6, 0.6, 1.0]],
+                    ["glMaterialf", "GL_FRONT", "GL_SHININESS", 20.0],
+                ],
+                draw_of=_surface,
+                queries=[["glGetLightfv", "GL_LIGHT0", p] for p in ("GL_CONSTANT_ATTENUATION", "GL_LINEAR_ATTENUATION", "GL_QUADRATIC_ATTENUATION")],
+                projection="ortho",
+                description=f"attenuation ({k0}, {k1}, {k2}) with the light {d} above the surface, specular shininess 20",
+            )
+            n += 1
     return cases
 
 
@@ -180,6 +202,17 @@ def spot() -> list[Case]:
     for n, exponent in enumerate((0, 1, 2, 4, 8, 16, 32, 64, 100, 128), start=18):
         cases += _pair("spot", f"exponent-{exponent}", n, setup=_spot_light(60.0, float(exponent)), draw_of=_surface, queries=queries,
                        projection="ortho", description=f"spot exponent {exponent}, cutoff 60 degrees")
+    # Cutoff 0 with a point exactly on the spot's axis: VP = (0, 0, 1) and s_dl = (0, 0, -1)
+    # exactly, so -VP . s_dl = 1 = cos 0 and the point is inside the cone (§2.14.1: the spot
+    # term is 0 only where that dot is less than cos c_rl); (1/32, 1/32) is a pixel centre of
+    # the 32 x 32 window under the ortho volume [-1, 1]², the points beside it outside the cone.
+    on_axis = 1 / 32
+    axis = [*_spot_light(0.0, 0.0)[:1], ["glLightfv", "GL_LIGHT0", "GL_POSITION", [on_axis, on_axis, 1.5, 1.0]],
+            *_spot_light(0.0, 0.0)[2:]]
+    points = [["glBegin", "GL_POINTS"], ["glNormal3f", 0.0, 0.0, 1.0],
+              *(["glVertex3f", on_axis + dx, on_axis, 0.0] for dx in (0.0, -0.25, 0.25)), ["glEnd"]]
+    cases += _pair("spot", "cutoff-0-on-axis", 28, setup=axis, draw_of=lambda v: points, queries=queries,
+                   projection="ortho", description="spot cutoff 0, a point exactly on the axis (inside) and two beside it")
     return cases
 
 
@@ -383,6 +416,22 @@ def projection() -> list[Case]:
             projection=calls,
             description=f"projection {name}",
         )
+    # A floor receding from z = -1.2 to -8 under a frustum, its corners' colours far apart: the
+    # colour at a fragment is the perspective-correct blend of §3.5.1 (eq. 3.4, with 1/w), which
+    # differs from the screen-linear one by many LSB over faces this deep.
+    floor = [(-1.0, -1.0, -1.2), (1.0, -1.0, -1.2), (1.0, -1.0, -8.0), (-1.0, -1.0, -8.0)]
+    colours = [(1.0, 0.0, 0.0, 1.0), (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0), (1.0, 1.0, 0.0, 1.0)]
+    corners = [[["glColor4f", *colours[i]], ["glVertex3f", *floor[i]]] for i in (0, 1, 2, 0, 2, 3)]
+    deep = [["glBegin", "GL_TRIANGLES"], ["glNormal3f", 0.0, 1.0, 0.0], *(c for pair in corners for c in pair), ["glEnd"]]
+    cases += _pair(
+        "projection", "frustum-deep-floor", len(_PROJECTIONS),
+        setup=[["glEnable", "GL_LIGHT0"], ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0.0, 1.0, 0.5, 0.0]],
+               ["glEnable", "GL_COLOR_MATERIAL"]],
+        draw_of=lambda v: deep,
+        queries=[["glGetFloatv", "GL_PROJECTION_MATRIX"]],
+        projection=[["glFrustum", -0.5, 0.5, -0.5, 0.5, 1, 10]],
+        description="a floor receding in depth under a frustum, with colours varying across each triangle",
+    )
     return cases
 
 
