@@ -109,6 +109,7 @@ def evaluate_case(case: Case, backend: str, run_gl: Callable[[dict[str, Any], tu
         verdict = "skip" if result.status == "skip" else "fail"
         layers = {name: LayerResult(verdict, result.message) for name in ("errors", "queries", "vertices", "pixels")}
         feedback_obs = pixel_obs = None
+    state_obs = feedback_obs          # what the errors and queries layers compare
     if skip_feedback and result.status == "ok":
         assert known_crash is not None
         layers["errors"] = compare_errors(case.scene, model.observation, feedback_obs)
@@ -124,7 +125,7 @@ def evaluate_case(case: Case, backend: str, run_gl: Callable[[dict[str, Any], tu
     counts = None
     if pixel_obs is not None:
         layers["pixels"], counts = compare_pixels(model, pixel_obs)
-    _judge_alternatives(case, model, layers, feedback_obs, pixel_obs, expected)
+    _judge_alternatives(case, model, layers, state_obs, feedback_obs, pixel_obs, expected)
     _apply_expectations(case, layers, expected)
     if not case.defined:
         for layer in layers.values():
@@ -166,19 +167,20 @@ def json_safe(value: Any) -> Any:
     return value
 
 
-def _judge_alternatives(case: Case, model: ModelRun, layers: dict[str, LayerResult],
+def _judge_alternatives(case: Case, model: ModelRun, layers: dict[str, LayerResult], state_obs: Observation | None,
                         feedback_obs: Observation | None, pixel_obs: Observation | None,
                         expected: expectations.Expectations) -> None:
     """Each failed layer (not a model error) that the deviations matching it with an alternative
     of ``ALTERNATIVES`` explain becomes xfail: it passes against their alternative (the errors
     or queries they free, or the hull of the spec's bounds and those of the model's runs of
     their scenes).  A layer that fails against the alternative too stays a fail, its reason
-    saying so."""
+    saying so.  state_obs: the observation the errors and queries layers compared (the pixel
+    pass's where the feedback pass is a known crash, not run)."""
     for name, layer in layers.items():
         deviations = [d for d in expected.matching(case, name) if d.alternative in ALTERNATIVES]
         if layer.verdict != "fail" or layer.detail.get(MODEL_ERROR) or not deviations:
             continue
-        observed = pixel_obs if name == "pixels" else feedback_obs
+        observed = {"errors": state_obs, "queries": state_obs, "vertices": feedback_obs, "pixels": pixel_obs}[name]
         if observed is None:
             continue
         judged = _against_alternatives(case, model, name, observed, deviations, expected)

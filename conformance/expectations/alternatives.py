@@ -382,10 +382,12 @@ def _unlit(scene: Scene) -> list[Scene]:
 
 
 def _shifted_points(scene: Scene) -> list[Scene]:
-    """wide-points-shifted frees a wide point's position by one pixel in x or y (softpipe's are
-    drawn one off): each point draw with the viewport moved by (dx, dy), |dx| + |dy| = 1."""
+    """wide-points-shifted frees a wide point's position by one pixel in x, y or both (softpipe's
+    are drawn one off): each point draw with the viewport moved by (dx, dy), |dx|, |dy| <= 1."""
     scenes = []
-    for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+    for dx, dy in itertools.product((-1, 0, 1), repeat=2):
+        if dx == dy == 0:
+            continue
         def shift(calls: list[Call], dx: int = dx, dy: int = dy) -> list[Call]:
             viewport = [0, 0, *scene["size"]]
             out: list[Call] = []
