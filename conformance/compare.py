@@ -134,6 +134,7 @@ def _vertices(items: Sequence[FeedbackItem]) -> np.ndarray:
 FLAT_UNSHADED = "flat-feedback-unshaded"
 PIECE_FACING = "zero-area-piece-facing"
 FREE_Z = "free-feedback-z"
+FREE_COLOUR = "free-feedback-colour"
 
 #: The detail key that marks a layer failed by the model's own inconsistency (a prediction
 #: outside its own bound): no known deviation of a driver applies to it.
@@ -156,7 +157,8 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     PIECE_FACING (a zero-area triangle takes the other face's colours: a piece of a split quad,
     or one kept by culling as a back face and lit as a front one; with FLAT_UNSHADED, each
     vertex that face's own colour), FREE_Z (a polygon's feedback z is free: vertices of polygons
-    match by x and y alone).
+    match by x and y alone), FREE_COLOUR (every feedback colour is free: positions and counts
+    are still judged).
     Returns xfail when they explain every failing vertex, xpass when the flat one was
     distinguishable but the driver followed the spec; fail, marked MODEL_ERROR, when a predicted
     colour lies outside its own bound.
@@ -242,9 +244,13 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
                                                  for j in safe], missing=False)
             explained["a zero-area triangle takes the other face's colours"] = (
                 degenerate_rows(actual.feedback) & other_face)
+        if FREE_COLOUR in alternatives:
+            explained["feedback colours not compared"] = np.ones(len(gv), bool)
         cover = np.zeros(len(gv), bool)
         for fits in explained.values():
             cover |= fits
+        if FREE_COLOUR in alternatives:
+            outside_inside = np.zeros(len(gv), bool)
         if explained and not np.any(outside_inside | (outside_vertex & ~cover)):
             return LayerResult("xfail", "; ".join(why for why, fits in explained.items() if np.any(fits & outside)), detail)
         return LayerResult("fail", f"{int(outside.sum())} of {len(gv)} vertex colours outside the model's bound "

@@ -252,8 +252,8 @@ def load(backend: str) -> Expectations:
     return Expectations(backend, deviations, data.get("exact_share_min"), rasterizer)
 
 
-#: The alternatives ``compare.compare_vertices`` tests itself (flat feedback, facing, feedback z).
-COMPARED_IN_VERTICES = ("flat-feedback-unshaded", "zero-area-piece-facing", "free-feedback-z")
+#: The alternatives ``compare.compare_vertices`` tests itself (flat feedback, facing, feedback z and colour).
+COMPARED_IN_VERTICES = ("flat-feedback-unshaded", "zero-area-piece-facing", "free-feedback-z", "free-feedback-colour")
 
 
 def _alternative(path: Path, name: str | None) -> str | None:

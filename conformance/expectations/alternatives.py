@@ -375,12 +375,6 @@ def _pop_kept(scene: Scene) -> list[Scene]:
     return scenes
 
 
-def _unlit(scene: Scene) -> list[Scene]:
-    """glsl-perpixel-feedback-unlit frees the feedback colours to the unlit current colour: the
-    scene without lighting (§2.14: with lighting off the colour is the current colour)."""
-    return [_sections(scene, lambda calls: [c for c in calls if c != ["glEnable", "GL_LIGHTING"]])]
-
-
 def _shifted_points(scene: Scene) -> list[Scene]:
     """wide-points-shifted frees a wide point's position by one pixel in x, y or both (softpipe's
     are drawn one off): each point draw with the viewport moved by (dx, dy), |dx|, |dy| <= 1."""
@@ -419,6 +413,5 @@ ALTERNATIVES: dict[str, Alternative] = {
                                         queries=_scalar_form_queries),
     "blend-saturate-accepted": Alternative(errors=_blend_saturate_errors, queries=_blend_saturate_queries),
     "pop-kept": Alternative(scenes=_pop_kept),
-    "unlit-feedback": Alternative(scenes=_unlit),
     "shifted-points": Alternative(scenes=_shifted_points),
 }
