@@ -14,8 +14,11 @@ a block computes, each light prefetches a part of the next block's inputs and ou
 caches (``_prefetcher``), so that a block's copies in and out do not wait on memory (at 10^6
 vertices on one thread, 10% of the float32 tier's time and 15% of the fast tier's).  The kernel
 is compiled per tier and per material layout (one for all vertices, or one per vertex), for
-float32 inputs only (``light`` converts others as ``evaluate`` would), and cached on disk
-(``cache=True``), never per Program.
+float32 inputs only (``light`` converts others as ``evaluate`` would), never per Program: one
+body (``_light_blocks``) with the tier and the layout as constant arguments, compiled with each
+tier's flags (``_jit``), and four module-level kernels that call it, which close over nothing and
+so are found in numba's disk cache (``cache=True``) by every later process: a fresh process loads
+them in well under a second, where compiling takes tens of seconds (``tests/test_cold_start.py``).
 
 The float32 tier (``kernel(fast=False, ...)``) performs the float32 tier's operations of
 ``evaluate.py`` in the same order, in IEEE single precision (``fastmath=False``: no
@@ -136,6 +139,14 @@ MATERIAL_CHUNK = 65536
 #: reciprocals (estimates), signed zeros and approximate functions; not ``nnan``/``ninf``, under
 #: which LLVM could drop the NaN checks that flag undefined inputs.
 FAST_MATH = {"contract", "reassoc", "arcp", "nsz", "afn"}
+
+
+def _jit(fast: bool, cache: bool = False) -> Callable[[Callable[..., Any]], Any]:
+    """numba.njit with the fast tier's ``FAST_MATH`` flags (``fast``) or the float32 tier's none,
+    no GIL and numpy's error model; ``cache``: numba's disk cache, for the module-level functions
+    that close over nothing (a closure over a dispatcher, which differs per process, would miss it)."""
+    return numba.njit(fastmath=FAST_MATH if fast else False, nogil=True, cache=cache, error_model="numpy")
+
 
 _F32 = np.float32
 #: 2 / ((2j + 1) ln 2): log2 m = s * sum_j c_j s^(2j), s = (m - 1)/(m + 1).
@@ -291,21 +302,37 @@ def fast_power(x: Any, y: Any) -> Any:
     return zero if tiny else result
 
 
-@lru_cache(maxsize=2)
+@numba.njit(inline="always", error_model="numpy")
+def _tier_power(fast: bool, x: Any, y: Any) -> Any:
+    """x^y as the fast tier (``fast_power``, ``fast`` True) or the float32 tier (``power``)
+    computes it; ``fast`` is a constant where this is inlined, and LLVM drops the other."""
+    return fast_power(x, y) if fast else power(x, y)
+
+
+@numba.njit(inline="always", error_model="numpy")
+def _elementwise_powers(fast: bool, x: Any, y: Any) -> Any:
+    """(N,) _tier_power(fast, x[j], y[j]) for x, y (N,) float32."""
+    out = np.empty_like(x)
+    for j in range(x.shape[0]):
+        out[j] = _tier_power(fast, x[j], y[j])
+    return out
+
+
+@_jit(fast=False, cache=True)
+def _float32_powers(x: Any, y: Any) -> Any:
+    return _elementwise_powers(False, x, y)
+
+
+@_jit(fast=True, cache=True)
+def _fast_powers(x: Any, y: Any) -> Any:
+    return _elementwise_powers(True, x, y)
+
+
 def powers(fast: bool) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """x^y elementwise as the kernel of the float32 tier (``fast`` False) or of the fast tier
-    computes it (``fast_power`` or ``power``, with the kernel's fast-math flags):
+    computes it (``power`` or ``fast_power``, with the kernel's fast-math flags):
     powers(fast)(x, y) -> (N,) for x, y (N,) float32 (for the tests)."""
-    pow_ = fast_power if fast else power
-
-    @numba.njit(fastmath=FAST_MATH if fast else False, cache=True, error_model="numpy")
-    def elementwise(x: Any, y: Any) -> Any:
-        out = np.empty_like(x)
-        for j in range(x.shape[0]):
-            out[j] = pow_(x[j], y[j])
-        return out
-
-    return elementwise
+    return _fast_powers if fast else _float32_powers
 
 
 def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArrays,
@@ -409,7 +436,6 @@ def _uniforms(lights: tuple[LightUniforms, ...]) -> np.ndarray:
                      for u in lights], dtype=np.float32).reshape(len(lights), _UNIFORM_COLUMNS)
 
 
-@lru_cache(maxsize=4)
 def kernel(fast: bool, per_vertex: bool) -> Callable[..., None]:
     """The numba kernel of the float32 tier (``fast`` False) or of the fast tier, for a material
     per vertex or one for all (compiled on its first call, then cached on disk; it releases the
@@ -422,227 +448,261 @@ def kernel(fast: bool, per_vertex: bool) -> Callable[..., None]:
     uint8); the (N, k) ones come flat (C order), so that every access has a constant stride that
     LLVM can vectorise.
     """
-    pow_, block = (fast_power, FAST_BLOCK) if fast else (power, BLOCK)
+    return _KERNELS[fast, per_vertex]
+
+
+def _light_blocks(fast: bool, per_vertex: bool, arguments: Any) -> None:
+    """The kernel of ``kernel(fast, per_vertex)``, its arguments as one tuple; compiled as
+    _FLOAT32_BLOCKS and _FAST_BLOCKS, with each tier's flags, and called by the kernels with
+    constant ``fast`` and ``per_vertex``, which numba types as literals: each is a constant in
+    that compilation, and LLVM keeps only its branches."""
+    (eye, normal, colours, shininess, scene_ambient, flags, uniforms, local_viewer, separate, needs_v,
+     primary, secondary, nonfinite, begin, end) = arguments
+    block = FAST_BLOCK if fast else BLOCK
     zero, one, two = _F32(0.0), _F32(1.0), _F32(2.0)
 
-    @numba.njit(nogil=True, fastmath=FAST_MATH if fast else False, cache=True, error_model="numpy")
-    def light_kernel(eye: Any, normal: Any, colours: Any, shininess: Any, scene_ambient: Any,
-                     flags: Any, uniforms: Any, local_viewer: bool, separate: bool, needs_v: bool,
-                     primary: Any, secondary: Any, nonfinite: Any, begin: int, end: int) -> None:
-        def dot3(a0: Any, a1: Any, a2: Any, b0: Any, b1: Any, b2: Any) -> Any:
-            # The order of evaluate._dot3: (x + z) + y.
-            return (a0 * b0 + a2 * b2) + a1 * b1
+    def dot3(a0: Any, a1: Any, a2: Any, b0: Any, b1: Any, b2: Any) -> Any:
+        # The order of evaluate._dot3: (x + z) + y.
+        return (a0 * b0 + a2 * b2) + a1 * b1
 
-        def positive(x: Any) -> Any:
-            # numpy.maximum(x, 0): NaN stays NaN.
-            return zero if x < zero else x
+    def positive(x: Any) -> Any:
+        # numpy.maximum(x, 0): NaN stays NaN.
+        return zero if x < zero else x
 
-        def clamp(c: Any) -> Any:
-            # §2.14.6, after NaN -> 0 (numpy.nan_to_num, numpy.clip).
-            return zero if not c > zero else (one if c > one else c)
+    def clamp(c: Any) -> Any:
+        # §2.14.6, after NaN -> 0 (numpy.nan_to_num, numpy.clip).
+        return zero if not c > zero else (one if c > one else c)
 
-        def finite(c: Any) -> Any:
-            return abs(c) <= _LARGEST
+    def finite(c: Any) -> Any:
+        return abs(c) <= _LARGEST
 
-        def spot(vp0: Any, vp1: Any, vp2: Any, s0: Any, s1: Any, s2: Any, exponent: Any, cos_cutoff: Any) -> Any:
-            # spot_i (evaluate._spot): (P_pli V . s_dli)^s_rli inside the cone, 0 outside.
-            x = -dot3(vp0, vp1, vp2, s0, s1, s2)
-            return pow_(positive(x), exponent) if x >= cos_cutoff else zero
+    def spot(vp0: Any, vp1: Any, vp2: Any, s0: Any, s1: Any, s2: Any, exponent: Any, cos_cutoff: Any) -> Any:
+        # spot_i (evaluate._spot): (P_pli V . s_dli)^s_rli inside the cone, 0 outside.
+        x = -dot3(vp0, vp1, vp2, s0, s1, s2)
+        return _tier_power(fast, positive(x), exponent) if x >= cos_cutoff else zero
 
-        def unit(d: Any, length: Any) -> Any:
-            # Tier.unit: d / length, or d * (1 / length) in the fast tier.
-            return d * (one / length) if fast else d / length
+    def unit(d: Any, length: Any) -> Any:
+        # Tier.unit: d / length, or d * (1 / length) in the fast tier.
+        return d * (one / length) if fast else d / length
 
-        # The material: field (ambient, diffuse, specular, emission), channel, vertex of the block.
-        mat = np.zeros((4, 4, block if per_vertex else 1), dtype=np.float32)
-        shine = np.zeros(block if per_vertex else 1, dtype=np.float32)
-        if not per_vertex:
-            for f in range(4):
-                for c in range(4):
-                    mat[f, c, 0] = colours[4 * f + c]
-            shine[0] = shininess[0]
-        # One material for all: its numbers, read once.
-        ambient0, ambient1, ambient2 = mat[0, 0, 0], mat[0, 1, 0], mat[0, 2, 0]
-        diffuse0, diffuse1, diffuse2, alpha0 = mat[1, 0, 0], mat[1, 1, 0], mat[1, 2, 0], mat[1, 3, 0]
-        specular0, specular1, specular2 = mat[2, 0, 0], mat[2, 1, 0], mat[2, 2, 0]
-        emission0, emission1, emission2 = mat[3, 0, 0], mat[3, 1, 0], mat[3, 2, 0]
-        shine0 = shine[0]
+    # The material: field (ambient, diffuse, specular, emission), channel, vertex of the block.
+    mat = np.zeros((4, 4, block if per_vertex else 1), dtype=np.float32)
+    shine = np.zeros(block if per_vertex else 1, dtype=np.float32)
+    if not per_vertex:
+        for f in range(4):
+            for c in range(4):
+                mat[f, c, 0] = colours[4 * f + c]
+        shine[0] = shininess[0]
+    # One material for all: its numbers, read once.
+    ambient0, ambient1, ambient2 = mat[0, 0, 0], mat[0, 1, 0], mat[0, 2, 0]
+    diffuse0, diffuse1, diffuse2, alpha0 = mat[1, 0, 0], mat[1, 1, 0], mat[1, 2, 0], mat[1, 3, 0]
+    specular0, specular1, specular2 = mat[2, 0, 0], mat[2, 1, 0], mat[2, 2, 0]
+    emission0, emission1, emission2 = mat[3, 0, 0], mat[3, 1, 0], mat[3, 2, 0]
+    shine0 = shine[0]
 
-        def ambient(c: int, j: int) -> Any:
-            return mat[0, c, j] if per_vertex else (ambient0, ambient1, ambient2)[c]
+    def ambient(c: int, j: int) -> Any:
+        return mat[0, c, j] if per_vertex else (ambient0, ambient1, ambient2)[c]
 
-        def diffuse(c: int, j: int) -> Any:
-            return mat[1, c, j] if per_vertex else (diffuse0, diffuse1, diffuse2, alpha0)[c]
+    def diffuse(c: int, j: int) -> Any:
+        return mat[1, c, j] if per_vertex else (diffuse0, diffuse1, diffuse2, alpha0)[c]
 
-        def specular(c: int, j: int) -> Any:
-            return mat[2, c, j] if per_vertex else (specular0, specular1, specular2)[c]
+    def specular(c: int, j: int) -> Any:
+        return mat[2, c, j] if per_vertex else (specular0, specular1, specular2)[c]
 
-        def emission(c: int, j: int) -> Any:
-            return mat[3, c, j] if per_vertex else (emission0, emission1, emission2)[c]
+    def emission(c: int, j: int) -> Any:
+        return mat[3, c, j] if per_vertex else (emission0, emission1, emission2)[c]
 
-        def shininess_of(j: int) -> Any:
-            return shine[j] if per_vertex else shine0
+    def shininess_of(j: int) -> Any:
+        return shine[j] if per_vertex else shine0
 
-        # The block's rows: n, v, unit(-v), VP, att * spot, n . VP, the primary and
-        # secondary sums.
-        n = np.zeros((3, block), dtype=np.float32)
-        v = np.zeros((3, block), dtype=np.float32)
-        eye_dir = np.zeros((3, block), dtype=np.float32)
-        vp = np.zeros((3, block), dtype=np.float32)
-        factor = np.zeros(block, dtype=np.float32)
-        n_dot_vp = np.zeros(block, dtype=np.float32)
-        prim = np.zeros((3, block), dtype=np.float32)
-        sec = np.zeros((3, block), dtype=np.float32)
-        target = sec if separate else prim
+    # The block's rows: n, v, unit(-v), VP, att * spot, n . VP, the primary and
+    # secondary sums.
+    n = np.zeros((3, block), dtype=np.float32)
+    v = np.zeros((3, block), dtype=np.float32)
+    eye_dir = np.zeros((3, block), dtype=np.float32)
+    vp = np.zeros((3, block), dtype=np.float32)
+    factor = np.zeros(block, dtype=np.float32)
+    n_dot_vp = np.zeros(block, dtype=np.float32)
+    prim = np.zeros((3, block), dtype=np.float32)
+    sec = np.zeros((3, block), dtype=np.float32)
+    target = sec if separate else prim
 
-        def add_specular(j: int, n_dot_h: Any, l0: Any, l1: Any, l2: Any) -> None:
-            # att_i spot_i f_i (n . unit(h_i))^s_rm s_cm * s_cli, f_i = 0 where n . VP <= 0 (§2.14.1).
-            value = pow_(positive(n_dot_h), shininess_of(j))
-            f, lit = factor[j], (value if n_dot_vp[j] > zero else zero)
-            if fast:
-                f, lit = f * lit, one    # one product for the three channels
-            target[0, j] += f * (lit * (specular(0, j) * l0))
-            target[1, j] += f * (lit * (specular(1, j) * l1))
-            target[2, j] += f * (lit * (specular(2, j) * l2))
+    def add_specular(j: int, n_dot_h: Any, l0: Any, l1: Any, l2: Any) -> None:
+        # att_i spot_i f_i (n . unit(h_i))^s_rm s_cm * s_cli, f_i = 0 where n . VP <= 0 (§2.14.1).
+        value = _tier_power(fast, positive(n_dot_h), shininess_of(j))
+        f, lit = factor[j], (value if n_dot_vp[j] > zero else zero)
+        if fast:
+            f, lit = f * lit, one    # one product for the three channels
+        target[0, j] += f * (lit * (specular(0, j) * l0))
+        target[1, j] += f * (lit * (specular(1, j) * l1))
+        target[2, j] += f * (lit * (specular(2, j) * l2))
 
-        for start in range(begin, end, block):
-            size = min(block, end - start)
-            # The block's slices, indexed from 0 (so that LLVM sees every index >= 0 and
-            # vectorises).  Copies run over the block's vertices, arithmetic over all block lanes
-            # (past the last vertex, those of a previous block, or zeros): every vertex is computed
-            # in the vector loop, so that its colour does not depend on where the block ends.
-            normal_in, eye_in = normal[3 * start:3 * (start + size)], eye[4 * start:4 * (start + size)]
-            primary_out, secondary_out = primary[4 * start:4 * (start + size)], secondary[4 * start:4 * (start + size)]
-            nonfinite_out = nonfinite[start:start + size]
+    for start in range(begin, end, block):
+        size = min(block, end - start)
+        # The block's slices, indexed from 0 (so that LLVM sees every index >= 0 and
+        # vectorises).  Copies run over the block's vertices, arithmetic over all block lanes
+        # (past the last vertex, those of a previous block, or zeros): every vertex is computed
+        # in the vector loop, so that its colour does not depend on where the block ends.
+        normal_in, eye_in = normal[3 * start:3 * (start + size)], eye[4 * start:4 * (start + size)]
+        primary_out, secondary_out = primary[4 * start:4 * (start + size)], secondary[4 * start:4 * (start + size)]
+        nonfinite_out = nonfinite[start:start + size]
+        for j in range(size):
+            n[0, j], n[1, j], n[2, j] = normal_in[3 * j], normal_in[3 * j + 1], normal_in[3 * j + 2]
+        if needs_v:
+            # (x, y, z) / w in float32: the float64 quotient rounded, as evaluate._points (the
+            # fast tier: times 1 / w), read and divided in one pass.
             for j in range(size):
-                n[0, j], n[1, j], n[2, j] = normal_in[3 * j], normal_in[3 * j + 1], normal_in[3 * j + 2]
-            if needs_v:
-                # (x, y, z) / w in float32: the float64 quotient rounded, as evaluate._points (the
-                # fast tier: times 1 / w), read and divided in one pass.
-                for j in range(size):
-                    w_j = eye_in[4 * j + 3]
-                    v[0, j], v[1, j], v[2, j] = unit(eye_in[4 * j], w_j), unit(eye_in[4 * j + 1], w_j), unit(eye_in[4 * j + 2], w_j)
-            if local_viewer:
-                for j in range(block):
-                    e_length = np.sqrt(dot3(-v[0, j], -v[1, j], -v[2, j], -v[0, j], -v[1, j], -v[2, j]))
-                    eye_dir[0, j], eye_dir[1, j], eye_dir[2, j] = unit(-v[0, j], e_length), unit(-v[1, j], e_length), unit(-v[2, j], e_length)
-            if per_vertex:
-                colours_in, shininess_in = colours[16 * start:16 * (start + size)], shininess[start:start + size]
-                for j in range(size):
-                    for f in range(4):
-                        for c in range(4):
-                            mat[f, c, j] = colours_in[16 * j + 4 * f + c]
-                    shine[j] = shininess_in[j]
-            # The sums, in float32, in the order of evaluate._light_chunk.
-            a0, a1, a2 = scene_ambient[0], scene_ambient[1], scene_ambient[2]
+                w_j = eye_in[4 * j + 3]
+                v[0, j], v[1, j], v[2, j] = unit(eye_in[4 * j], w_j), unit(eye_in[4 * j + 1], w_j), unit(eye_in[4 * j + 2], w_j)
+        if local_viewer:
             for j in range(block):
-                prim[0, j] = emission(0, j) + ambient(0, j) * a0
-                prim[1, j] = emission(1, j) + ambient(1, j) * a1
-                prim[2, j] = emission(2, j) + ambient(2, j) * a2
-                sec[0, j], sec[1, j], sec[2, j] = zero, zero, zero
-            ahead = max(0, min(block, end - start - block))    # the next block's vertices
-            for k in range(flags.shape[0]):
-                # The k-th of L parts of the next block's rows, fetched into the caches while
-                # this block computes (its memory would otherwise wait on each block's copies).
-                first = start + block + ahead * k // flags.shape[0]
-                last = start + block + ahead * (k + 1) // flags.shape[0]
-                for i in range(4 * first, 4 * last, 16):
-                    _prefetch_read(eye, i)
-                    _prefetch_write(primary, i)
-                    _prefetch_write(secondary, i)
-                for i in range(3 * first, 3 * last, 16):
-                    _prefetch_read(normal, i)
-                for i in range(16 * first if per_vertex else 0, 16 * last if per_vertex else 0, 16):
-                    _prefetch_read(colours, i)
-                positional, spot_on, attenuated = flags[k, _FLAG_POSITIONAL], flags[k, _FLAG_SPOT], flags[k, _FLAG_ATTENUATED]
-                ambient_on, diffuse_on, specular_on = flags[k, _FLAG_AMBIENT], flags[k, _FLAG_DIFFUSE], flags[k, _FLAG_SPECULAR]
-                p0, p1, p2 = uniforms[k, _POSITION], uniforms[k, _POSITION + 1], uniforms[k, _POSITION + 2]
-                # VP_i, ||VP_i||, att_i * spot_i (evaluate._to_light, evaluate.attenuation_factor,
-                # evaluate._spot) and n . VP_i; a directional light's VP is its direction, and its
-                # spot factor one number.
-                k0, k1, k2 = uniforms[k, _ATTENUATION], uniforms[k, _ATTENUATION + 1], uniforms[k, _ATTENUATION + 2]
-                s0, s1, s2 = uniforms[k, _SPOT_DIRECTION], uniforms[k, _SPOT_DIRECTION + 1], uniforms[k, _SPOT_DIRECTION + 2]
-                exponent, cos_cutoff = uniforms[k, _SPOT_EXPONENT], uniforms[k, _COS_CUTOFF]
-                if positional:
-                    for j in range(block):
-                        d0, d1, d2 = p0 - v[0, j], p1 - v[1, j], p2 - v[2, j]
-                        squared = dot3(d0, d1, d2, d0, d1, d2)
-                        if fast:
-                            # One reciprocal square root for VP and ||VP||.
-                            inverse = one / np.sqrt(squared)
-                            distance = squared * inverse
-                            u0, u1, u2 = d0 * inverse, d1 * inverse, d2 * inverse
-                        else:
-                            distance = np.sqrt(squared)
-                            u0, u1, u2 = d0 / distance, d1 / distance, d2 / distance
-                        vp[0, j], vp[1, j], vp[2, j] = u0, u1, u2
-                        # The fast tier's ||VP||^2 is the squared length it already has.
-                        quadratic = k2 * squared if fast else k2 * distance * distance
-                        factor[j] = one / (k0 + k1 * distance + quadratic) if attenuated else one
-                        n_dot_vp[j] = dot3(n[0, j], n[1, j], n[2, j], u0, u1, u2)
-                    if spot_on:
-                        for j in range(block):
-                            factor[j] = factor[j] * spot(vp[0, j], vp[1, j], vp[2, j], s0, s1, s2, exponent, cos_cutoff)
-                else:
-                    constant = spot(p0, p1, p2, s0, s1, s2, exponent, cos_cutoff) if spot_on else one
-                    for j in range(block):
-                        vp[0, j], vp[1, j], vp[2, j] = p0, p1, p2
-                        factor[j] = constant
-                        n_dot_vp[j] = dot3(n[0, j], n[1, j], n[2, j], p0, p1, p2)
-                if ambient_on or diffuse_on:
-                    # att_i spot_i (a_cm * a_cli + max(n . VP, 0) d_cm * d_cli), less what the Program skips.
-                    la0, la1, la2 = uniforms[k, _AMBIENT], uniforms[k, _AMBIENT + 1], uniforms[k, _AMBIENT + 2]
-                    ld0, ld1, ld2 = uniforms[k, _DIFFUSE], uniforms[k, _DIFFUSE + 1], uniforms[k, _DIFFUSE + 2]
-                    for j in range(block):
-                        f, lit = factor[j], positive(n_dot_vp[j])
-                        if fast:    # both terms: the one the Program skips has a black light colour
-                            t0 = ambient(0, j) * la0 + lit * (diffuse(0, j) * ld0)
-                            t1 = ambient(1, j) * la1 + lit * (diffuse(1, j) * ld1)
-                            t2 = ambient(2, j) * la2 + lit * (diffuse(2, j) * ld2)
-                        elif not diffuse_on:
-                            t0, t1, t2 = ambient(0, j) * la0, ambient(1, j) * la1, ambient(2, j) * la2
-                        elif not ambient_on:
-                            t0, t1, t2 = lit * (diffuse(0, j) * ld0), lit * (diffuse(1, j) * ld1), lit * (diffuse(2, j) * ld2)
-                        else:
-                            t0 = ambient(0, j) * la0 + lit * (diffuse(0, j) * ld0)
-                            t1 = ambient(1, j) * la1 + lit * (diffuse(1, j) * ld1)
-                            t2 = ambient(2, j) * la2 + lit * (diffuse(2, j) * ld2)
-                        prim[0, j] += f * t0
-                        prim[1, j] += f * t1
-                        prim[2, j] += f * t2
-                if specular_on:
-                    # max(n . unit(h_i), 0) as evaluate._n_dot_half, h_i = VP_i + unit(-V) (local
-                    # viewer) or VP_i + (0, 0, 1); the fast tier's identities for a unit VP.
-                    l0, l1, l2 = uniforms[k, _SPECULAR], uniforms[k, _SPECULAR + 1], uniforms[k, _SPECULAR + 2]
-                    if local_viewer:
-                        for j in range(block):
-                            h0, h1, h2 = vp[0, j] + eye_dir[0, j], vp[1, j] + eye_dir[1, j], vp[2, j] + eye_dir[2, j]
-                            h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
-                            add_specular(j, dot3(n[0, j], n[1, j], n[2, j], unit(h0, h_length), unit(h1, h_length),
-                                                 unit(h2, h_length)), l0, l1, l2)
-                    elif positional and fast:
-                        for j in range(block):
-                            add_specular(j, (n_dot_vp[j] + n[2, j]) / np.sqrt(two + two * vp[2, j]), l0, l1, l2)
-                    elif positional:
-                        for j in range(block):
-                            h0, h1, h2 = vp[0, j], vp[1, j], vp[2, j] + one
-                            h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
-                            add_specular(j, dot3(n[0, j], n[1, j], n[2, j], unit(h0, h_length), unit(h1, h_length),
-                                                 unit(h2, h_length)), l0, l1, l2)
-                    else:
-                        # A directional light's unit(h) is one vector for every vertex.
-                        h0, h1, h2 = p0, p1, p2 + one
-                        h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
-                        hx, hy, hz = unit(h0, h_length), unit(h1, h_length), unit(h2, h_length)
-                        for j in range(block):
-                            add_specular(j, dot3(n[0, j], n[1, j], n[2, j], hx, hy, hz), l0, l1, l2)
+                e_length = np.sqrt(dot3(-v[0, j], -v[1, j], -v[2, j], -v[0, j], -v[1, j], -v[2, j]))
+                eye_dir[0, j], eye_dir[1, j], eye_dir[2, j] = unit(-v[0, j], e_length), unit(-v[1, j], e_length), unit(-v[2, j], e_length)
+        if per_vertex:
+            colours_in, shininess_in = colours[16 * start:16 * (start + size)], shininess[start:start + size]
             for j in range(size):
-                alpha = diffuse(3, j)
-                nonfinite_out[j] = not (finite(alpha) & finite(prim[0, j]) & finite(prim[1, j]) & finite(prim[2, j])
-                                            & finite(sec[0, j]) & finite(sec[1, j]) & finite(sec[2, j]))
-                primary_out[4 * j], primary_out[4 * j + 1] = clamp(prim[0, j]), clamp(prim[1, j])
-                primary_out[4 * j + 2], primary_out[4 * j + 3] = clamp(prim[2, j]), clamp(alpha)
-                secondary_out[4 * j], secondary_out[4 * j + 1] = clamp(sec[0, j]), clamp(sec[1, j])
-                secondary_out[4 * j + 2], secondary_out[4 * j + 3] = clamp(sec[2, j]), zero
+                for f in range(4):
+                    for c in range(4):
+                        mat[f, c, j] = colours_in[16 * j + 4 * f + c]
+                shine[j] = shininess_in[j]
+        # The sums, in float32, in the order of evaluate._light_chunk.
+        a0, a1, a2 = scene_ambient[0], scene_ambient[1], scene_ambient[2]
+        for j in range(block):
+            prim[0, j] = emission(0, j) + ambient(0, j) * a0
+            prim[1, j] = emission(1, j) + ambient(1, j) * a1
+            prim[2, j] = emission(2, j) + ambient(2, j) * a2
+            sec[0, j], sec[1, j], sec[2, j] = zero, zero, zero
+        ahead = max(0, min(block, end - start - block))    # the next block's vertices
+        for k in range(flags.shape[0]):
+            # The k-th of L parts of the next block's rows, fetched into the caches while
+            # this block computes (its memory would otherwise wait on each block's copies).
+            first = start + block + ahead * k // flags.shape[0]
+            last = start + block + ahead * (k + 1) // flags.shape[0]
+            for i in range(4 * first, 4 * last, 16):
+                _prefetch_read(eye, i)
+                _prefetch_write(primary, i)
+                _prefetch_write(secondary, i)
+            for i in range(3 * first, 3 * last, 16):
+                _prefetch_read(normal, i)
+            for i in range(16 * first if per_vertex else 0, 16 * last if per_vertex else 0, 16):
+                _prefetch_read(colours, i)
+            positional, spot_on, attenuated = flags[k, _FLAG_POSITIONAL], flags[k, _FLAG_SPOT], flags[k, _FLAG_ATTENUATED]
+            ambient_on, diffuse_on, specular_on = flags[k, _FLAG_AMBIENT], flags[k, _FLAG_DIFFUSE], flags[k, _FLAG_SPECULAR]
+            p0, p1, p2 = uniforms[k, _POSITION], uniforms[k, _POSITION + 1], uniforms[k, _POSITION + 2]
+            # VP_i, ||VP_i||, att_i * spot_i (evaluate._to_light, evaluate.attenuation_factor,
+            # evaluate._spot) and n . VP_i; a directional light's VP is its direction, and its
+            # spot factor one number.
+            k0, k1, k2 = uniforms[k, _ATTENUATION], uniforms[k, _ATTENUATION + 1], uniforms[k, _ATTENUATION + 2]
+            s0, s1, s2 = uniforms[k, _SPOT_DIRECTION], uniforms[k, _SPOT_DIRECTION + 1], uniforms[k, _SPOT_DIRECTION + 2]
+            exponent, cos_cutoff = uniforms[k, _SPOT_EXPONENT], uniforms[k, _COS_CUTOFF]
+            if positional:
+                for j in range(block):
+                    d0, d1, d2 = p0 - v[0, j], p1 - v[1, j], p2 - v[2, j]
+                    squared = dot3(d0, d1, d2, d0, d1, d2)
+                    if fast:
+                        # One reciprocal square root for VP and ||VP||.
+                        inverse = one / np.sqrt(squared)
+                        distance = squared * inverse
+                        u0, u1, u2 = d0 * inverse, d1 * inverse, d2 * inverse
+                    else:
+                        distance = np.sqrt(squared)
+                        u0, u1, u2 = d0 / distance, d1 / distance, d2 / distance
+                    vp[0, j], vp[1, j], vp[2, j] = u0, u1, u2
+                    # The fast tier's ||VP||^2 is the squared length it already has.
+                    quadratic = k2 * squared if fast else k2 * distance * distance
+                    factor[j] = one / (k0 + k1 * distance + quadratic) if attenuated else one
+                    n_dot_vp[j] = dot3(n[0, j], n[1, j], n[2, j], u0, u1, u2)
+                if spot_on:
+                    for j in range(block):
+                        factor[j] = factor[j] * spot(vp[0, j], vp[1, j], vp[2, j], s0, s1, s2, exponent, cos_cutoff)
+            else:
+                constant = spot(p0, p1, p2, s0, s1, s2, exponent, cos_cutoff) if spot_on else one
+                for j in range(block):
+                    vp[0, j], vp[1, j], vp[2, j] = p0, p1, p2
+                    factor[j] = constant
+                    n_dot_vp[j] = dot3(n[0, j], n[1, j], n[2, j], p0, p1, p2)
+            if ambient_on or diffuse_on:
+                # att_i spot_i (a_cm * a_cli + max(n . VP, 0) d_cm * d_cli), less what the Program skips.
+                la0, la1, la2 = uniforms[k, _AMBIENT], uniforms[k, _AMBIENT + 1], uniforms[k, _AMBIENT + 2]
+                ld0, ld1, ld2 = uniforms[k, _DIFFUSE], uniforms[k, _DIFFUSE + 1], uniforms[k, _DIFFUSE + 2]
+                for j in range(block):
+                    f, lit = factor[j], positive(n_dot_vp[j])
+                    if fast:    # both terms: the one the Program skips has a black light colour
+                        t0 = ambient(0, j) * la0 + lit * (diffuse(0, j) * ld0)
+                        t1 = ambient(1, j) * la1 + lit * (diffuse(1, j) * ld1)
+                        t2 = ambient(2, j) * la2 + lit * (diffuse(2, j) * ld2)
+                    elif not diffuse_on:
+                        t0, t1, t2 = ambient(0, j) * la0, ambient(1, j) * la1, ambient(2, j) * la2
+                    elif not ambient_on:
+                        t0, t1, t2 = lit * (diffuse(0, j) * ld0), lit * (diffuse(1, j) * ld1), lit * (diffuse(2, j) * ld2)
+                    else:
+                        t0 = ambient(0, j) * la0 + lit * (diffuse(0, j) * ld0)
+                        t1 = ambient(1, j) * la1 + lit * (diffuse(1, j) * ld1)
+                        t2 = ambient(2, j) * la2 + lit * (diffuse(2, j) * ld2)
+                    prim[0, j] += f * t0
+                    prim[1, j] += f * t1
+                    prim[2, j] += f * t2
+            if specular_on:
+                # max(n . unit(h_i), 0) as evaluate._n_dot_half, h_i = VP_i + unit(-V) (local
+                # viewer) or VP_i + (0, 0, 1); the fast tier's identities for a unit VP.
+                l0, l1, l2 = uniforms[k, _SPECULAR], uniforms[k, _SPECULAR + 1], uniforms[k, _SPECULAR + 2]
+                if local_viewer:
+                    for j in range(block):
+                        h0, h1, h2 = vp[0, j] + eye_dir[0, j], vp[1, j] + eye_dir[1, j], vp[2, j] + eye_dir[2, j]
+                        h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
+                        add_specular(j, dot3(n[0, j], n[1, j], n[2, j], unit(h0, h_length), unit(h1, h_length),
+                                             unit(h2, h_length)), l0, l1, l2)
+                elif positional and fast:
+                    for j in range(block):
+                        add_specular(j, (n_dot_vp[j] + n[2, j]) / np.sqrt(two + two * vp[2, j]), l0, l1, l2)
+                elif positional:
+                    for j in range(block):
+                        h0, h1, h2 = vp[0, j], vp[1, j], vp[2, j] + one
+                        h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
+                        add_specular(j, dot3(n[0, j], n[1, j], n[2, j], unit(h0, h_length), unit(h1, h_length),
+                                             unit(h2, h_length)), l0, l1, l2)
+                else:
+                    # A directional light's unit(h) is one vector for every vertex.
+                    h0, h1, h2 = p0, p1, p2 + one
+                    h_length = np.sqrt(dot3(h0, h1, h2, h0, h1, h2))
+                    hx, hy, hz = unit(h0, h_length), unit(h1, h_length), unit(h2, h_length)
+                    for j in range(block):
+                        add_specular(j, dot3(n[0, j], n[1, j], n[2, j], hx, hy, hz), l0, l1, l2)
+        for j in range(size):
+            alpha = diffuse(3, j)
+            nonfinite_out[j] = not (finite(alpha) & finite(prim[0, j]) & finite(prim[1, j]) & finite(prim[2, j])
+                                        & finite(sec[0, j]) & finite(sec[1, j]) & finite(sec[2, j]))
+            primary_out[4 * j], primary_out[4 * j + 1] = clamp(prim[0, j]), clamp(prim[1, j])
+            primary_out[4 * j + 2], primary_out[4 * j + 3] = clamp(prim[2, j]), clamp(alpha)
+            secondary_out[4 * j], secondary_out[4 * j + 1] = clamp(sec[0, j]), clamp(sec[1, j])
+            secondary_out[4 * j + 2], secondary_out[4 * j + 3] = clamp(sec[2, j]), zero
 
-    return light_kernel
+
+
+
+_FLOAT32_BLOCKS, _FAST_BLOCKS = _jit(fast=False)(_light_blocks), _jit(fast=True)(_light_blocks)
+
+
+@_jit(fast=False, cache=True)
+def _float32_one_material(*arguments: Any) -> None:
+    _FLOAT32_BLOCKS(False, False, arguments)
+
+
+@_jit(fast=False, cache=True)
+def _float32_per_vertex(*arguments: Any) -> None:
+    _FLOAT32_BLOCKS(False, True, arguments)
+
+
+@_jit(fast=True, cache=True)
+def _fast_one_material(*arguments: Any) -> None:
+    _FAST_BLOCKS(True, False, arguments)
+
+
+@_jit(fast=True, cache=True)
+def _fast_per_vertex(*arguments: Any) -> None:
+    _FAST_BLOCKS(True, True, arguments)
+
+
+#: kernel(fast, per_vertex).
+_KERNELS = {(False, False): _float32_one_material, (False, True): _float32_per_vertex,
+            (True, False): _fast_one_material, (True, True): _fast_per_vertex}
