@@ -15,8 +15,9 @@ RGBA8 (colour x 255): against the float64 tier over all vertices, and against th
 
 Writes ``DIR/bench.json``::
 
-    {"machine": {...}, "rows": [{"scene", "lights", "vertices", "tier", "engine", "model_vps",
-      "gl_vps", "ratio", "max_abs_err", "mean_abs_err", "max_lsb_vs_gl", "peak_mib"}]}
+    {"machine": {..., "cold_start_s": {"cold": {"float32", "fast", "process"}, "warm": {...}}},
+     "rows": [{"scene", "lights", "vertices", "tier", "engine", "model_vps", "gl_vps", "ratio",
+      "max_abs_err", "mean_abs_err", "max_lsb_vs_gl", "peak_mib"}]}
 
 (vps: vertices per second, of the fastest of repeated runs, the model's tiers taking turns so
 that each meets the same load; ratio = model_vps / gl_vps;
@@ -27,7 +28,9 @@ are not traced), and ``DIR/index.html`` with its plots (PNG, matplotlib).
 Each tier lights 16 vertices of a scene before it is timed there, so the plan's cache is warm and
 the numba kernel is compiled (or loaded from numba's disk cache): JIT compile time is not counted
 in any throughput.  Where numba does not import, the numba rows are left out, with a line saying
-so.
+so.  ``cold_start_s`` is what a fresh process waits instead (``cold_start``): the seconds of its
+first lit triangle in the float32 tier, then in the fast tier, and of the whole process, with an
+empty numba cache ("cold") and with the one the cold process left ("warm").
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ import platform
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
 from dataclasses import dataclass
@@ -337,6 +341,69 @@ def _numba_threads() -> str:
     return str(compiled.threads())
 
 
+#: A fresh process's first draws (``first_draws``): one lit triangle through a Context of each
+#: tier the numba engine has a kernel for, each timed, with numba's compilations meanwhile (its
+#: "numba:compile" events, none for a kernel loaded from the disk cache) and the kernels' cache
+#: hits, printed as JSON.
+_FIRST_DRAWS = """
+import json, time
+import glfixed_ref as gl
+from glfixed_ref.tiers import numba_imports
+
+seconds = {}
+def draw(precision):
+    started = time.perf_counter()
+    ctx = gl.Context(width=8, height=8, precision=precision)
+    ctx.glEnable(gl.GL_LIGHTING); ctx.glEnable(gl.GL_LIGHT0)
+    ctx.glLightfv(gl.GL_LIGHT0, gl.GL_POSITION, (1, 1, 1, 1))
+    ctx.glMaterialfv(gl.GL_FRONT, gl.GL_SPECULAR, (1, 1, 1, 1))
+    ctx.glMaterialf(gl.GL_FRONT, gl.GL_SHININESS, 20)
+    ctx.glBegin(gl.GL_TRIANGLES)
+    ctx.glNormal3f(0, 0, 1)
+    ctx.glVertex3f(-1, -1, 0); ctx.glVertex3f(1, -1, 0); ctx.glVertex3f(0, 1, 0)
+    ctx.glEnd()
+    assert ctx.glReadPixels(0, 0, 8, 8, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE).any()
+    seconds[precision] = time.perf_counter() - started
+
+if numba_imports():
+    from numba.core import event
+    from glfixed_ref import compiled
+    with event.install_recorder("numba:compile") as compiles:
+        draw("float32"); draw("fast")
+    names = [e.data["dispatcher"].py_func.__qualname__ for _, e in compiles.buffer if e.is_start]
+    hits = {tier: sum(compiled.kernel(tier == "fast", False).stats.cache_hits.values()) for tier in seconds}
+else:
+    draw("float32"); draw("fast")
+    names, hits = [], {}
+print(json.dumps({"seconds": seconds, "compiled": names, "hits": hits}))
+"""
+
+
+def first_draws(cache: Path) -> dict[str, Any]:
+    """A fresh Python process's first lit triangle through ``Context(precision="float32")`` and
+    then ``"fast"``, with numba's disk cache in ``cache`` (``NUMBA_CACHE_DIR``; the kernels are
+    compiled, or loaded from it, in those draws): {"seconds": {"float32": s, "fast": s,
+    "process": s (the whole process, its imports included)}, "compiled": the qualified names of
+    the functions numba compiled, "hits": {"float32": n, "fast": n} the kernels' cache loads}
+    (both empty where numba does not import)."""
+    started = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", _FIRST_DRAWS], capture_output=True, text=True, check=False,
+                          env={**os.environ, "NUMBA_CACHE_DIR": str(cache)}, cwd=Path(__file__).resolve().parent.parent)
+    if done.returncode != 0:
+        raise RuntimeError(f"bench.first_draws: the fresh process failed (exit {done.returncode}):\n{done.stderr}")
+    result = json.loads(done.stdout.splitlines()[-1])
+    result["seconds"]["process"] = time.perf_counter() - started
+    return result
+
+
+def cold_start() -> dict[str, dict[str, float]]:
+    """Seconds of a fresh process's first float32 and fast draws and of the whole process
+    (``first_draws``): "cold" with an empty numba cache, "warm" with what the cold one cached."""
+    with tempfile.TemporaryDirectory(prefix="glfixed-bench-numba-") as cache:
+        return {start: {k: round(v, 3) for k, v in first_draws(Path(cache))["seconds"].items()}
+                for start in ("cold", "warm")}
+
+
 def runs(log: Callable[[str], None] = print) -> list[Run]:
     """Each (tier, engine) to measure, in TIER_NAMES and ENGINES order: numba for the tiers that
     have a kernel (where numba imports; else ``log`` says so), numpy for every tier."""
@@ -401,6 +468,8 @@ def main(out: Path, quick: bool = False) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     table, info = rows(QUICK_SIZES if quick else SIZES)
+    info["cold_start_s"] = cold_start()
+    print(f"cold start (a fresh process's first draws, s): {info['cold_start_s']}")
     info["wall_s"] = round(time.perf_counter() - started, 1)
     (out / "bench.json").write_text(json.dumps({"machine": info, "rows": table}, indent=1))
     write_page(out, info, table)
