@@ -611,7 +611,7 @@ def write_page(out: Path, info: dict[str, Any], table: list[dict[str, Any]],
     machine_rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in info.items())
     figures = "".join(f'<p><img src="{p}" alt="{p}"></p>' for p in plots)
     notes = "".join(f"<li>{html.escape(line.strip())}</li>" for line in summary(table)[1:])
-    frame_columns = ("scene", "shade", "triangles", "size", "tier", "model_ms", "gl_ms", "ratio", "peak_mib", "covered",
+    frame_columns = ("scene", "shade", "triangles", "size", "tier", "bounds", "model_ms", "gl_ms", "ratio", "peak_mib", "covered",
                      "differ", "outside")
     frame_body = "\n".join("<tr>" + "".join(f"<td>{html.escape(_cell(r[c]))}</td>" for c in frame_columns) + "</tr>"
                            for r in frame_rows)

@@ -40,6 +40,8 @@ Call = list[Any]
 FRAMES = ((10**3, 256), (10**4, 256), (4 * 10**4, 256), (10**5, 256), (10**4, 128), (10**4, 512))
 QUICK_FRAMES = ((10**3, 128), (10**4, 256))
 TIERS = ("float64", "float32", "fast")
+#: The model's runs of each frame: (tier, bounds); without bounds it predicts the image alone.
+RUNS = tuple((tier, True) for tier in TIERS) + (("float32", False), ("fast", False))
 SHADES = {"smooth": enums.GL_SMOOTH, "flat": enums.GL_FLAT}
 TIMING_BUDGET_S = 2.0
 
@@ -151,20 +153,21 @@ def gl_child() -> None:
     sys.stdout.buffer.write(pickle.dumps(results))
 
 
-def model_frame(tier: str, mode: str, shade: str, count: int, size: int
-                ) -> tuple[Callable[[], tuple[np.ndarray, np.ndarray, np.ndarray]], int]:
-    """A frame of the model on a context set up once: returns the frame (its image and bounds,
-    (size, size, 4) uint8 each) and the number of draw calls it makes."""
-    ctx = gl.Context(size, size, precision=tier)
+def model_frame(tier: str, mode: str, shade: str, count: int, size: int, bounds: bool = True
+                ) -> tuple[Callable[[], tuple[np.ndarray, np.ndarray | None, np.ndarray | None]], int]:
+    """A frame of the model on a context set up once (``Context(bounds=bounds)``): returns the
+    frame (its image and bounds, (size, size, 4) uint8 each; None for the bounds without them)
+    and the number of draw calls it makes."""
+    ctx = gl.Context(size, size, precision=tier, bounds=bounds)
     for name, *args in setup(shade):
         getattr(ctx, name)(*args)
     calls = [(getattr(ctx, name), args) for name, *args in [CLEAR, *draw(mode, count)]]
 
-    def frame() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def frame() -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
         for entry, args in calls:
             entry(*args)
         image = ctx.glReadPixels(0, 0, size, size, enums.GL_RGBA, enums.GL_UNSIGNED_BYTE)
-        return (image, *ctx.pixel_bounds(0, 0, size, size))
+        return (image, *ctx.pixel_bounds(0, 0, size, size)) if bounds else (image, None, None)
 
     return frame, len(calls)
 
@@ -175,8 +178,8 @@ def rows(quick: bool = False, log: Callable[[str], None] = print) -> list[dict[s
     driver = gl_frames(todo)
     out = []
     for (mode, shade, count, size), measured in zip(todo, driver):
-        for tier in TIERS:
-            frame, _ = model_frame(tier, mode, shade, count, size)
+        for tier, bounds in RUNS:
+            frame, _ = model_frame(tier, mode, shade, count, size, bounds)
             image, lo, hi = frame()                        # warm: plans, kernels, caches
             seconds = _fastest(frame)
             tracemalloc.start()
@@ -185,13 +188,15 @@ def rows(quick: bool = False, log: Callable[[str], None] = print) -> list[dict[s
             tracemalloc.stop()
             theirs = measured["image"]
             row = {"scene": f"sphere-{mode}", "shade": shade, "triangles": len(sphere(count)[1]) // 3, "size": size,
-                   "tier": tier, "model_ms": 1e3 * seconds, "gl_ms": measured["ms"],
+                   "tier": tier, "bounds": bounds, "model_ms": 1e3 * seconds, "gl_ms": measured["ms"],
                    "ratio": 1e3 * seconds / measured["ms"], "peak_mib": peak,
                    "covered": int(np.count_nonzero(np.any(theirs[..., :3] != 25, axis=-1))),
                    "differ": int(np.count_nonzero(np.any(image != theirs, axis=-1))),
-                   "outside": int(np.count_nonzero(np.any((theirs < lo) | (theirs > hi), axis=-1)))}
+                   "outside": None if lo is None or hi is None
+                   else int(np.count_nonzero(np.any((theirs < lo) | (theirs > hi), axis=-1)))}
             out.append(row)
             log(f"frame {row['scene']:16s} {shade:6s} {row['triangles']:>7d} tris {size:>4d} px {tier:7s} "
+                f"{'bounds' if bounds else 'image ':6s} "
                 f"model {row['model_ms']:9.1f} ms  gl {row['gl_ms']:7.1f} ms  x{row['ratio']:7.1f}  "
                 f"peak {peak:6.1f} MiB  differ {row['differ']}  outside {row['outside']}")
     return out
@@ -207,16 +212,19 @@ def summary(table: Sequence[dict[str, Any]]) -> list[str]:
     lines = [f"frame: {target['triangles']} triangles, SMOOTH, {target['size']}x{target['size']}, glDrawElements:"]
     for r in arrays:
         if (r["triangles"], r["size"]) == (target["triangles"], target["size"]):
-            lines.append(f"  {r['tier']:7s} {r['model_ms']:.0f} ms against llvmpipe's {r['gl_ms']:.1f} ms: "
-                         f"x{r['ratio']:.0f}; peak {r['peak_mib']:.0f} MiB; {r['differ']} pixels differ, "
-                         f"{r['outside']} outside the bound")
+            judged = "no bounds" if r["outside"] is None else f"{r['outside']} outside the bound"
+            lines.append(f"  {r['tier']:7s} {'with bounds' if r['bounds'] else 'image only ':11s} {r['model_ms']:.0f} ms "
+                         f"against llvmpipe's {r['gl_ms']:.1f} ms: x{r['ratio']:.0f}; peak {r['peak_mib']:.0f} MiB; "
+                         f"{r['differ']} pixels differ, {judged}")
     middle = len(sphere(10**4)[1]) // 3
     for tier in TIERS:
-        at_256 = sorted((r for r in arrays if r["tier"] == tier and r["size"] == 256), key=lambda r: r["triangles"])
+        at_256 = sorted((r for r in arrays if r["tier"] == tier and r["bounds"] and r["size"] == 256),
+                        key=lambda r: r["triangles"])
         if len(at_256) > 1:
             lines.append(f"  {tier} us per triangle at 256 px: "
                          + ", ".join(f"{r['triangles']}: {1e3 * r['model_ms'] / r['triangles']:.1f}" for r in at_256))
-        sizes = sorted((r for r in arrays if r["tier"] == tier and r["triangles"] == middle), key=lambda r: r["size"])
+        sizes = sorted((r for r in arrays if r["tier"] == tier and r["bounds"] and r["triangles"] == middle),
+                       key=lambda r: r["size"])
         if len(sizes) > 1:
             lines.append(f"  {tier} ms by window at {middle} triangles: "
                          + ", ".join(f"{r['size']} px ({r['covered']} covered): {r['model_ms']:.0f}" for r in sizes))
@@ -235,8 +243,12 @@ def plots(out: Path, table: Sequence[dict[str, Any]], save: Callable[[Any, Path,
                               ("covered", f"pixels covered ({middle} triangles)", lambda r: r["triangles"] == middle)):
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for tier in TIERS:
-            pts = sorted((r for r in arrays if r["tier"] == tier and keep(r)), key=lambda r: r[axis])
-            ax.plot([r[axis] for r in pts], [r["model_ms"] for r in pts], marker="o", label=f"model {tier}")
+            for bounds in (True, False):
+                pts = sorted((r for r in arrays if r["tier"] == tier and r["bounds"] == bounds and keep(r)),
+                             key=lambda r: r[axis])
+                if pts:
+                    ax.plot([r[axis] for r in pts], [r["model_ms"] for r in pts], "-" if bounds else ":", marker="o",
+                            label=f"model {tier}{'' if bounds else ', image only'}")
         pts = sorted((r for r in arrays if r["tier"] == TIERS[0] and keep(r)), key=lambda r: r[axis])
         ax.plot([r[axis] for r in pts], [r["gl_ms"] for r in pts], "k--", marker="x", label="llvmpipe")
         ax.set(xscale="log", yscale="log", xlabel=label, ylabel="ms a frame", title=f"frame time against {axis}")

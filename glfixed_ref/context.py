@@ -167,7 +167,10 @@ class Context:
     reference), "float32" or "fast", the tier of the lighting evaluation (``tiers.py``).  rasterizer: the
     implementation choices the pixel prediction follows, a name of ``raster.RASTERIZERS``
     ("llvmpipe", "softpipe") or a ``raster.Rasterizer`` (its sub-pixel snapping, its quad split).  Matrix stack depths are implementation
-    dependent; the defaults are Mesa's.
+    dependent; the defaults are Mesa's.  record_terms: keep each light's terms of every feedback
+    vertex (the report's breakdown).  bounds: compute every pixel's and feedback vertex's bound
+    (``pixel_bounds``); False computes the prediction alone, the same prediction, sooner (for a
+    tool that wants the image only; ``pixel_bounds`` then raises).
 
     shading: a plain attribute, not GL state: "gouraud" (the default: GL's per-vertex lighting,
     colours interpolated) or "phong" (per pixel: with lighting on, the eye position, normal and
@@ -249,7 +252,7 @@ class Context:
     def __init__(self, width: int = 64, height: int = 64, precision: str = "float64",
                  rasterizer: str | Rasterizer = "llvmpipe", max_modelview_depth: int = 32,
                  max_projection_depth: int = 32, max_texture_depth: int = 10,
-                 record_terms: bool = False) -> None:
+                 record_terms: bool = False, bounds: bool = True) -> None:
         if precision not in ("float64", "float32", "fast"):
             raise ValueError(f"Context(precision={precision!r}): expected 'float64', 'float32' or 'fast'")
         self.width, self.height = int(width), int(height)
@@ -292,7 +295,10 @@ class Context:
         self.arrays: dict[int, ClientArray] = {}
         self.render_mode = enums.GL_RENDER
         self.feedback: FeedbackBuffer | None = None
-        self.framebuffer = Framebuffer(self.width, self.height, rasterizer_of(rasterizer))
+        #: Whether the bounds are computed (``pixel_bounds``, feedback vertices' ``VertexRecord``):
+        #: without them the prediction is the same, sooner.
+        self.bounds = bool(bounds)
+        self.framebuffer = Framebuffer(self.width, self.height, rasterizer_of(rasterizer), self.bounds)
         #: What was drawn or enabled that the rasterizer does not model (pixels not predicted).
         self.unmodelled: set[str] = set()
         self.pipeline = Pipeline(self, record_terms)

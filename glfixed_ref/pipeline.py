@@ -320,11 +320,11 @@ class Pipeline:
             normals = self.normals(vertices)
         plan = self.plan()
         front = light_vertices(plan, eye, normals, vertices.front,
-                               tier=ctx.precision, terms=self.record_terms)
+                               tier=ctx.precision, terms=self.record_terms, bounds=ctx.bounds)
         back = None
         if ctx.light_model.two_side:
             back = light_vertices(plan, eye, -normals, vertices.back,
-                                  tier=ctx.precision, terms=self.record_terms)
+                                  tier=ctx.precision, terms=self.record_terms, bounds=ctx.bounds)
         # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
         used = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
         front = _unspecified(front, (unspecified & used) != 0)

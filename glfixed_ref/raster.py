@@ -464,10 +464,14 @@ class Framebuffer:
     the bounds admit every fill rule and split, and the snapping its profile allows.
     """
 
-    def __init__(self, width: int, height: int, rasterizer: Rasterizer = RASTERIZERS["llvmpipe"]) -> None:
+    def __init__(self, width: int, height: int, rasterizer: Rasterizer = RASTERIZERS["llvmpipe"],
+                 bounds: bool = True) -> None:
         if width < 1 or height < 1:
             raise ValueError(f"Framebuffer: width and height must be >= 1; got {width}x{height}")
         self.width, self.height, self.rasterizer = width, height, rasterizer
+        #: Whether the bounds are computed; without them only the prediction is (the same
+        #: prediction): the pixels the predicted rasterizer covers, each from its fan triangle.
+        self.with_bounds = bounds
         size = width * height
         self._color = np.zeros((size, 4), np.uint8)
         self._lo = np.zeros((size, 4), np.uint8)
@@ -544,12 +548,19 @@ class Framebuffer:
 
     def bounds(self, x: int, y: int, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
         """Every byte a conforming implementation may read back: (lo, hi), each (height, width, 4) uint8."""
+        self._need_bounds("bounds")
         return self._window(self._lo, x, y, width, height), self._window(self._hi, x, y, width, height)
 
     def reasons(self, x: int, y: int, width: int, height: int) -> np.ndarray:
         """Why ``lo != hi``: (height, width) uint8 of EDGE | SPLIT | TIE | VERTEX | DEPTH; 0 where lo == hi."""
+        self._need_bounds("reasons")
         wide = np.any(self._lo != self._hi, axis=1)
         return self._window(np.where(wide, self._reasons, 0).astype(np.uint8), x, y, width, height)
+
+    def _need_bounds(self, function: str) -> None:
+        if not self.with_bounds:
+            raise ValueError(f"Framebuffer.{function}: this framebuffer computes no bounds (bounds=False); "
+                             "make the Context with bounds=True to get them")
 
     def _window(self, data: np.ndarray, x: int, y: int, width: int, height: int) -> np.ndarray:
         if x < 0 or y < 0 or width < 0 or height < 0 or x + width > self.width or y + height > self.height:
@@ -576,6 +587,8 @@ class Framebuffer:
             keys = np.column_stack([polys.split_free & (n > 3), box, polys.bound_only]).astype(np.int64)
             unique, group = np.unique(keys, axis=0, return_inverse=True)
             for j, (split_free, side, bound_only) in enumerate(unique):
+                if bound_only and not self.with_bounds:
+                    continue                              # they only widen the bounds
                 rows = np.flatnonzero(group.reshape(-1) == j)
                 fragments.append(self._polygon_group(polys.take(rows), orders[rows], n, bool(split_free), int(side),
                                                      int(side), bool(bound_only)))
@@ -600,8 +613,9 @@ class Framebuffer:
 
         covered = self._covered_by_llvmpipe(x, y, px, py)
         edges = np.arange(n), (np.arange(n) + 1) % n
-        maybe, certain, single = self._coverage_band(x[:, None, None], y[:, None, None], moved[:, None, None],
-                                                     px + 0.5, py + 0.5, *edges)
+        maybe, certain, single = (self._coverage_band(x[:, None, None], y[:, None, None], moved[:, None, None],
+                                                      px + 0.5, py + 0.5, *edges) if self.with_bounds
+                                  else (covered, covered, np.full(covered.shape, -1)))
         p, r, c = np.nonzero(inside_buffer & (maybe | covered))
         certain, single = certain[p, r, c], single[p, r, c]
         optional = polys.optional[p]
@@ -617,7 +631,7 @@ class Framebuffer:
         edge_key = np.where(shared, edge_keys[p, np.maximum(single, 0)], 0)
         edge_side = np.where(shared, edge_sides[p, np.maximum(single, 0)], 0).astype(np.int8)
 
-        triples, fan = _candidate_triangles(n, split_free)
+        triples, fan = _candidate_triangles(n, split_free and self.with_bounds)
         shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
         frag = self._interpolate(
             x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, px[p, r, c] + 0.5, py[p, r, c] + 0.5, shading
@@ -758,7 +772,8 @@ class Framebuffer:
             axis=-1,
         )  # (F, T, 3)
         lam = np.where(nondegenerate[..., None], lam, 0.0)
-        maybe = self._coverage_band(tx, ty, tm, ccx, ccy, np.array([1, 2, 0]), np.array([2, 0, 1]))[0]
+        maybe = (self._coverage_band(tx, ty, tm, ccx, ccy, np.array([1, 2, 0]), np.array([2, 0, 1]))[0]
+                 if self.with_bounds else np.zeros(tx.shape[:2], bool))
         # signed distance (px) of the centre inside each edge; the edge opposite v_i is v_{i+1} v_{i+2}
         opposite = np.hypot(np.roll(tx, -1, axis=-1) - np.roll(tx, -2, axis=-1), np.roll(ty, -1, axis=-1) - np.roll(ty, -2, axis=-1))
         distance = np.min(lam * np.abs(area)[..., None] / np.where(opposite > 0, opposite, 1.0), axis=-1)
@@ -853,6 +868,8 @@ class Framebuffer:
             first_hi = np.floor(window[:, :2] - (width - 1) / 2 + error).astype(np.int64)
             maybe |= square(first_lo, first_hi, width)
             certain &= square(first_hi, first_lo, width)
+        if not self.with_bounds:
+            maybe, certain = covered, covered
         keep = maybe & (px >= 0) & (px < self.width) & (py >= 0) & (py < self.height)
         p, r, c = np.nonzero(keep)
 
