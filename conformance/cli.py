@@ -1,8 +1,8 @@
 """``python -m conformance`` (also the ``conformance`` console script).
 
-    conformance run [--backend NAME]... [--select GLOB]... [--scene FILE]... [--jobs N] [--out DIR] [--resume]
-    conformance list [--select GLOB]...
-    conformance show CASE
+    conformance run [--backend NAME]... [--select GLOB]... [--scene FILE]... [--catalogue] [--jobs N] [--out DIR] [--resume]
+    conformance list [--select GLOB]... [--scene FILE]... [--catalogue]
+    conformance show CASE [--scene FILE]...
     conformance report DIR
     conformance compare OLD NEW --out DIR
     conformance bench [--out DIR]
@@ -10,6 +10,10 @@
 Exit status: 0 when nothing unexpected happened, 1 when something did (fail, xpass, crash,
 timeout), 2 for bad usage or input (an unknown backend, a malformed scene file).  A malformed
 scene file is reported and left out; the command does the rest, then exits 2.
+
+Cases: the built-in catalogue, or, where ``--scene`` names files or folders, those scene files
+alone (as pytest runs the paths it is given); ``--catalogue`` runs the catalogue beside them.
+``--select`` picks among whichever of the two is run.
 """
 
 from __future__ import annotations
@@ -40,8 +44,7 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"a backend ({', '.join(n for n in BACKENDS if not n.startswith('faulty-'))}); "
                         f"repeatable; default {DEFAULT_BACKEND}")
     r.add_argument("--select", action="append", default=[], metavar="GLOB", help="case id glob, e.g. 'hard/*'")
-    r.add_argument("--scene", action="append", default=[], metavar="FILE",
-                   help="a scene file, or a folder of them, to run too")
+    _case_options(r)
     r.add_argument("--jobs", type=int, default=2, help="worker processes per backend (default 2)")
     r.add_argument("--out", type=Path, default=Path("reports/latest"), help="output folder")
     r.add_argument("--resume", action="store_true", help="carry on from DIR/results.jsonl")
@@ -52,10 +55,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="also run passes that the expectations mark as known crashes or hangs")
     ls = sub.add_parser("list", help="list case ids")
     ls.add_argument("--select", action="append", default=[], metavar="GLOB")
-    ls.add_argument("--scene", action="append", default=[], metavar="FILE")
+    _case_options(ls)
     show = sub.add_parser("show", help="a case's scene and the model's breakdown of its vertices")
     show.add_argument("case")
-    show.add_argument("--scene", action="append", default=[], metavar="FILE")
+    show.add_argument("--scene", action="append", default=[], metavar="FILE",
+                      help="a scene file, or a folder of them, to look the case up in (the catalogue's are found anyway)")
     rep = sub.add_parser("report", help="write the HTML report of existing results")
     rep.add_argument("dir", type=Path)
     rep.add_argument("--all-images", action="store_true")
@@ -69,18 +73,41 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _cases(scene_files: Sequence[str]) -> tuple[list[Case], list[str]]:
-    """The catalogue and the scenes of ``scene_files`` (files, or folders of ``*.json`` files),
-    and the message of every file that did not load (printed here; the caller exits 2)."""
-    cases, errors = catalogue.all_cases(), []
+def _case_options(parser: argparse.ArgumentParser) -> None:
+    """``--scene`` and ``--catalogue``, which say what ``run`` and ``list`` take (``_chosen``)."""
+    parser.add_argument("--scene", action="append", default=[], metavar="FILE",
+                        help="a scene file, or a folder of them, to run instead of the catalogue (repeatable)")
+    parser.add_argument("--catalogue", action="store_true",
+                        help="with --scene, run the built-in catalogue as well")
+
+
+def _chosen(args: argparse.Namespace) -> tuple[list[Case], list[str]]:
+    """The cases ``run`` and ``list`` take before ``--select``: the scene files alone where
+    ``--scene`` names any, with the catalogue only under ``--catalogue``; else the catalogue."""
+    return _cases(args.scene, with_catalogue=args.catalogue or not args.scene)
+
+
+def _cases(scene_files: Sequence[str], with_catalogue: bool = True) -> tuple[list[Case], list[str]]:
+    """The catalogue (where ``with_catalogue``) and the scenes of ``scene_files`` (files, or
+    folders of ``*.json`` files), and the message of every file that did not load (printed
+    here; the caller exits 2).  A file whose case id (``scene/<name>``) an earlier file has is
+    one of those: results are kept by case id, so it would overwrite the other's."""
+    cases, errors = catalogue.all_cases() if with_catalogue else [], []
+    loaded_from: dict[str, Path] = {}
     for path in scene_files:
         files = sorted(Path(path).glob("*.json")) if Path(path).is_dir() else [Path(path)]
         for file in files:
             try:
-                cases.append(load_scene(file))
+                case = load_scene(file)
+                if case.id in loaded_from:
+                    raise SceneError(file, "name", None, f"{case.scene['name']!r} is also the name of {loaded_from[case.id]}; "
+                                                          "give each scene file its own name (case ids are scene/<name>)")
             except SceneError as error:
                 errors.append(str(error))
                 print(f"conformance: {error}", file=sys.stderr)
+                continue
+            loaded_from[case.id] = file
+            cases.append(case)
     return cases, errors
 
 
@@ -99,12 +126,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise UsageError(f"conformance run: unknown backend {name!r}; choose from {', '.join(BACKENDS)}")
     if args.jobs < 1:
         raise UsageError("conformance run: --jobs must be at least 1")
-    every, scene_errors = _cases(args.scene)
+    every, scene_errors = _chosen(args)
     cases = select(every, args.select)
     if not cases:
         if scene_errors:
             return 2
-        raise UsageError(f"conformance run: no case matches {args.select}; `conformance list` prints the ids")
+        if not args.select:
+            raise UsageError(f"conformance run: no scene file in {', '.join(args.scene)}; a folder's *.json files are read")
+        raise UsageError(f"conformance run: no case matches {args.select}; "
+                         "`conformance list` with the same --select, --scene and --catalogue prints the ids")
     config = RunConfig(backends=backends, out=args.out, jobs=args.jobs, resume=args.resume,
                        timeout_s=args.timeout, all_artifacts=args.all_images, rerun_known=args.rerun_known,
                        command="conformance " + " ".join(sys.argv[1:]), scene_errors=scene_errors)
@@ -148,7 +178,7 @@ def _print_summary(results: dict[str, Any], out: Path) -> None:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    cases, errors = _cases(args.scene)
+    cases, errors = _chosen(args)
     for case in select(cases, args.select):
         print(case.id)
     return 2 if errors else 0

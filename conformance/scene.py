@@ -185,7 +185,12 @@ def _validated(data: Any, path: str | Path) -> dict[str, Any]:
         f"two integers in [1, {MAX_SIZE}] (width, height)",
     )
     tags = data["tags"]
-    _check_field(path, "tags", tags, isinstance(tags, list) and all(isinstance(t, str) for t in tags), "a list of strings")
+    # The first tag is the case's family (Case.tags): the runner reads it (judged_pixels), so it must be there.
+    _check_field(
+        path, "tags", tags,
+        isinstance(tags, list) and len(tags) >= 1 and all(isinstance(t, str) and t.strip() for t in tags),
+        'a non-empty list of non-empty strings, the family first (e.g. ["spot"])',
+    )
     for key in ("description", "spec"):
         if key in data:
             _check_field(path, key, data[key], isinstance(data[key], str), "a string")

@@ -81,40 +81,69 @@ def test_killed_run_resumes_to_the_same_results(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("content, message", [
     ("{not json", "not JSON"),
-    ('{"name": "x", "size": [8, 8], "tags": [], "setup": [["glLightf", "GL_LIHGT0", "GL_SPOT_CUTOFF", 4]],'
+    ('{"name": "x", "size": [8, 8], "tags": ["x"], "setup": [["glLightf", "GL_LIHGT0", "GL_SPOT_CUTOFF", 4]],'
      ' "queries": [], "draw": []}', "did you mean GL_LIGHT0"),
-    ('{"name": "x", "size": [8, 8], "tags": [], "setup": [["glNoSuchCall"]], "queries": [], "draw": []}',
+    ('{"name": "x", "size": [8, 8], "tags": ["x"], "setup": [["glNoSuchCall"]], "queries": [], "draw": []}',
      "glNoSuchCall"),
+    ('{"name": "x", "size": [8, 8], "tags": [], "setup": [], "queries": [], "draw": []}', "tags: expected a non-empty list"),
 ])
 def test_a_malformed_scene_file_exits_2_with_a_message(tmp_path: Path, content: str, message: str) -> None:
+    """The file alone is run (no catalogue), so the exit comes at once."""
     path = tmp_path / "bad.json"
     path.write_text(content)
-    result = _cli("run", "--scene", str(path), "--select", "scene/*", "--out", str(tmp_path / "out"))
+    result = _cli("run", "--scene", str(path), "--out", str(tmp_path / "out"), timeout=60)
     assert result.returncode == 2
     assert str(path) in result.stderr and message in result.stderr
     assert "Traceback" not in result.stderr
 
 
+GOOD_SCENE = {"name": "good", "size": [8, 8], "tags": ["x"], "setup": [], "queries": [],
+              "draw": [["glBegin", "GL_POINTS"], ["glVertex3f", 0, 0, 0], ["glEnd"]]}
+
+
 @pytest.mark.gl
-def test_a_malformed_scene_file_loses_nothing_else(tmp_path: Path) -> None:
+@pytest.mark.parametrize("bad, message", [
+    ({"name": "bad", "setup": [["glNoSuchCall"]]}, "glNoSuchCall"),
+    ({"name": "bad", "tags": []}, "tags: expected a non-empty list"),       # runner.judged_pixels reads tags[0]
+    ({}, "'good' is also the name of"),                                     # its id, scene/good, is taken
+])
+def test_a_malformed_scene_file_loses_nothing_else(tmp_path: Path, bad: dict, message: str) -> None:
     """DESIGN.md: a wrong scene file gets its message "and nothing else in the run is lost": the
-    good scene beside it runs, results.json and the report name the bad one, and the exit is 2."""
-    good = {"name": "good", "size": [8, 8], "tags": ["x"], "setup": [], "queries": [],
-            "draw": [["glBegin", "GL_POINTS"], ["glVertex3f", 0, 0, 0], ["glEnd"]]}
+    good scene beside it runs (alone: no catalogue), results.json and the report name the bad
+    one, and the exit is 2."""
     (tmp_path / "scenes").mkdir()
-    (tmp_path / "scenes" / "a-good.json").write_text(json.dumps(good))
-    (tmp_path / "scenes" / "b-bad.json").write_text(json.dumps({**good, "name": "bad", "setup": [["glNoSuchCall"]]}))
+    (tmp_path / "scenes" / "a-good.json").write_text(json.dumps(GOOD_SCENE))
+    (tmp_path / "scenes" / "b-bad.json").write_text(json.dumps({**GOOD_SCENE, **bad}))
     out = tmp_path / "out"
-    result = _cli("run", "--scene", str(tmp_path / "scenes"), "--select", "scene/*", "--out", str(out))
+    result = _cli("run", "--scene", str(tmp_path / "scenes"), "--out", str(out))
     assert result.returncode == 2, result.stdout + result.stderr
-    assert "b-bad.json" in result.stderr and "glNoSuchCall" in result.stderr and "Traceback" not in result.stderr
+    assert "b-bad.json" in result.stderr and message in result.stderr and "Traceback" not in result.stderr
     results = json.loads((out / "results.json").read_text())
     assert [r["id"] for r in results["cases"]] == ["scene/good"] and results["cases"][0]["verdict"] == "pass"
-    assert len(results["meta"]["scene_errors"]) == 1 and "glNoSuchCall" in results["meta"]["scene_errors"][0]
+    assert len(results["meta"]["scene_errors"]) == 1 and message in results["meta"]["scene_errors"][0]
     index = (out / "index.html").read_text()
-    assert "1 scene file(s) not loaded" in index and "glNoSuchCall" in index
-    listed = _cli("list", "--scene", str(tmp_path / "scenes"), "--select", "scene/*")
+    assert "1 scene file(s) not loaded" in index and message.replace("'", "&#39;") in index
+    listed = _cli("list", "--scene", str(tmp_path / "scenes"))
     assert listed.returncode == 2 and listed.stdout.split() == ["scene/good"]
+
+
+def test_scene_files_run_alone_unless_the_catalogue_is_asked_for(tmp_path: Path) -> None:
+    """Like pytest's paths: ``--scene`` replaces the catalogue, ``--catalogue`` adds it back,
+    and ``--select`` picks among what is taken."""
+    (tmp_path / "good.json").write_text(json.dumps(GOOD_SCENE))
+    catalogue_ids = [c.id for c in catalogue.all_cases()]
+    alone = _cli("list", "--scene", str(tmp_path / "good.json"))
+    assert alone.returncode == 0 and alone.stdout.split() == ["scene/good"]
+    both = _cli("list", "--scene", str(tmp_path / "good.json"), "--catalogue")
+    assert both.returncode == 0 and both.stdout.split() == [*catalogue_ids, "scene/good"]
+    picked = _cli("list", "--scene", str(tmp_path / "good.json"), "--catalogue", "--select", "hard/*")
+    assert picked.stdout.split() == [i for i in catalogue_ids if i.startswith("hard/")]
+    assert _cli("list").stdout.split() == catalogue_ids
+    empty = _cli("run", "--scene", str(tmp_path / "no-such-folder"), "--out", str(tmp_path / "out"))
+    assert empty.returncode == 2 and "cannot read the file" in empty.stderr
+    (tmp_path / "empty").mkdir()
+    nothing = _cli("run", "--scene", str(tmp_path / "empty"), "--out", str(tmp_path / "out"))
+    assert nothing.returncode == 2 and "no scene file in" in nothing.stderr and "Traceback" not in nothing.stderr
 
 
 def test_bad_usage_exits_2() -> None:
@@ -139,7 +168,7 @@ def test_scene_folder_lists_its_files(tmp_path: Path) -> None:
                  "draw": [["glBegin", "GL_POINTS"], ["glVertex3f", 0, 0, 0], ["glEnd"]]}
         (tmp_path / f"{name}.json").write_text(json.dumps(scene))
     (tmp_path / "notes.txt").write_text("not a scene")
-    listed = _cli("list", "--scene", str(tmp_path), "--select", "scene/*").stdout.split()
+    listed = _cli("list", "--scene", str(tmp_path)).stdout.split()
     assert listed == ["scene/a-scene", "scene/b-scene"]
 
 

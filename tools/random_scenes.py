@@ -3,7 +3,7 @@ culling, depth, two-sided lighting, colour material, array draws, mirrored model
 
 Usage: python tools/random_scenes.py --out DIR [--count N] [--first SEED] [--nonconvex] [--changes] [--edges]
                                      [--attrib] [--dense]
-then:  python -m conformance run --no-report --scene DIR --select 'scene/*'
+then:  python -m conformance run --no-report --scene DIR
 
 Quads, quad strips and polygons are convex and planar unless ``--nonconvex`` (then every
 vertex is random, as §2.6.1 leaves such polygons open).  Scenes may meet known deviations of a
