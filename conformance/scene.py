@@ -281,8 +281,8 @@ def _decode_call(call: Any, path: str | Path, section: str, index: int) -> list[
     if name in RUNNER_CALLS:
         raise SceneError(path, section, index, f"{name} is performed by the runner around every scene; remove it")
     if name not in ENTRY_POINTS:
-        hint = _did_you_mean(name, ENTRY_POINTS - RUNNER_CALLS)
-        raise SceneError(path, section, index, f"unknown entry point {name!r}{hint}")
+        hint = _did_you_mean(name, ENTRY_POINTS - RUNNER_CALLS, _TYPO_CUTOFF)
+        raise SceneError(path, section, index, f"unknown entry point {name!r}{hint or _NOT_MODELLED}")
     if section == "queries" and not (name.startswith("glGet") or name == "glIsEnabled"):
         raise SceneError(path, section, index, f"{name} is not a query; queries holds glGet* and glIsEnabled calls (move it to setup)")
     args = []
@@ -328,10 +328,20 @@ def _is_int(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _did_you_mean(word: str, choices: Any) -> str:
-    """" (did you mean X?)" for the closest of ``choices``, compared ignoring case, or ""."""
+#: How alike (difflib's ratio) an entry point must be to the name given to be suggested for it:
+#: a misspelling (glEnabel: glEnable 0.875), not another command sharing a stem or a suffix
+#: (glPolygonStipple: glPolygonOffset 0.71, glTexImage2D: glVertex2d 0.64, glLineWidth: glFinish 0.63).
+_TYPO_CUTOFF = 0.85
+#: The message's end for an entry point that is no misspelling of the model's.
+_NOT_MODELLED = (": the model does not implement that command, so no scene can call it "
+                 "(conformance.scene.ENTRY_POINTS lists those it does)")
+
+
+def _did_you_mean(word: str, choices: Any, cutoff: float = 0.6) -> str:
+    """" (did you mean X?)" for the closest of ``choices``, compared ignoring case, at least
+    ``cutoff`` alike (difflib's ratio), or ""."""
     by_lower = {choice.lower(): choice for choice in choices}
-    close = difflib.get_close_matches(word.lower(), list(by_lower), n=1, cutoff=0.6)
+    close = difflib.get_close_matches(word.lower(), list(by_lower), n=1, cutoff=cutoff)
     return f" (did you mean {by_lower[close[0]]}?)" if close else ""
 
 

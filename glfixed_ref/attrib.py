@@ -39,10 +39,10 @@ class Group:
 #: The groups of §6.2's state tables over the state the model holds.  The current values carry
 #: ``unspecified`` (which of them an array draw left unspecified) with them.
 GROUPS: dict[int, Group] = {
-    enums.GL_CURRENT_BIT: Group(("current_color", "current_normal", "unspecified")),
+    enums.GL_CURRENT_BIT: Group(("current_color", "current_normal", "current_tex_coords", "unspecified")),
     enums.GL_POINT_BIT: Group(("point_size",), (enums.GL_POINT_SMOOTH,)),
     enums.GL_LINE_BIT: Group((), (enums.GL_LINE_SMOOTH, enums.GL_LINE_STIPPLE)),
-    enums.GL_POLYGON_BIT: Group(("front_face", "cull_face_mode", "polygon_offset"),
+    enums.GL_POLYGON_BIT: Group(("front_face", "cull_face_mode", "polygon_offset", "polygon_mode"),
                                 (enums.GL_CULL_FACE, enums.GL_POLYGON_SMOOTH, enums.GL_POLYGON_STIPPLE,
                                  enums.GL_POLYGON_OFFSET_FILL, enums.GL_POLYGON_OFFSET_LINE,
                                  enums.GL_POLYGON_OFFSET_POINT)),

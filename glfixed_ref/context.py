@@ -100,10 +100,14 @@ class AttributeCommand:
 
 #: The commands whose forms ``_attribute_forms`` makes: each ``command + count + suffix`` is an
 #: entry point taking the components, and the same name + "v" one taking a sequence of them
-#: (§2.7: Vertex[234][sifd][v], Normal3[bsifd][v], Color[34][bsifd ub us ui][v]).
+#: (§2.7: Vertex[234][sifd][v], TexCoord[1234][sifd][v], Normal3[bsifd][v],
+#: Color[34][bsifd ub us ui][v]).
 ATTRIBUTE_COMMANDS: dict[str, AttributeCommand] = {
     "glVertex": AttributeCommand("_vertex", (2, 3, 4), ("s", "i", "f", "d"), ("x", "y", "z", "w"),
                                  "a vertex (z 0 and w 1 where not given; integers taken as given)"),
+    "glTexCoord": AttributeCommand("_tex_coord", (1, 2, 3, 4), ("s", "i", "f", "d"), ("s", "t", "r", "q"),
+                                   "the current texture coordinates (t, r 0 and q 1 where not given; "
+                                   "integers taken as given), held and queried only: the model does not texture"),
     "glNormal": AttributeCommand("_normal", (3,), ("b", "s", "i", "f", "d"), ("x", "y", "z"),
                                  "the current normal"),
     "glColor": AttributeCommand("_color", (3, 4), ("b", "s", "i", "f", "d", "ub", "us", "ui"),
@@ -152,7 +156,7 @@ def _attribute_form(command: str, spec: AttributeCommand, count: int, suffix: st
 
 def _conversion(command: str, gl_type: int) -> str:
     """How ``command`` converts components of ``gl_type``, for its docstring."""
-    if gl_type in (enums.GL_FLOAT, enums.GL_DOUBLE) or command == "glVertex":
+    if gl_type in (enums.GL_FLOAT, enums.GL_DOUBLE) or command in ("glVertex", "glTexCoord"):
         return ""
     info = np.iinfo(ARRAY_TYPES[gl_type])
     formula = f"c/(2^{info.bits} - 1)" if info.min == 0 else f"(2c + 1)/(2^{info.bits} - 1)"
@@ -177,7 +181,7 @@ class Context:
     """
 
     if TYPE_CHECKING:
-        # The glVertex, glNormal and glColor forms ``_attribute_forms`` adds from
+        # The glVertex, glTexCoord, glNormal and glColor forms ``_attribute_forms`` adds from
         # ATTRIBUTE_COMMANDS, declared for type checkers (tests/test_forms.py checks they match).
         def glVertex2s(self, x: int, y: int, /) -> None: ...
         def glVertex2sv(self, v: Sequence[int], /) -> None: ...
@@ -203,6 +207,38 @@ class Context:
         def glVertex4fv(self, v: Sequence[float], /) -> None: ...
         def glVertex4d(self, x: float, y: float, z: float, w: float, /) -> None: ...
         def glVertex4dv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord1s(self, s: int, /) -> None: ...
+        def glTexCoord1sv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord1i(self, s: int, /) -> None: ...
+        def glTexCoord1iv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord1f(self, s: float, /) -> None: ...
+        def glTexCoord1fv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord1d(self, s: float, /) -> None: ...
+        def glTexCoord1dv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord2s(self, s: int, t: int, /) -> None: ...
+        def glTexCoord2sv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord2i(self, s: int, t: int, /) -> None: ...
+        def glTexCoord2iv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord2f(self, s: float, t: float, /) -> None: ...
+        def glTexCoord2fv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord2d(self, s: float, t: float, /) -> None: ...
+        def glTexCoord2dv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord3s(self, s: int, t: int, r: int, /) -> None: ...
+        def glTexCoord3sv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord3i(self, s: int, t: int, r: int, /) -> None: ...
+        def glTexCoord3iv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord3f(self, s: float, t: float, r: float, /) -> None: ...
+        def glTexCoord3fv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord3d(self, s: float, t: float, r: float, /) -> None: ...
+        def glTexCoord3dv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord4s(self, s: int, t: int, r: int, q: int, /) -> None: ...
+        def glTexCoord4sv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord4i(self, s: int, t: int, r: int, q: int, /) -> None: ...
+        def glTexCoord4iv(self, v: Sequence[int], /) -> None: ...
+        def glTexCoord4f(self, s: float, t: float, r: float, q: float, /) -> None: ...
+        def glTexCoord4fv(self, v: Sequence[float], /) -> None: ...
+        def glTexCoord4d(self, s: float, t: float, r: float, q: float, /) -> None: ...
+        def glTexCoord4dv(self, v: Sequence[float], /) -> None: ...
         def glNormal3b(self, x: int, y: int, z: int, /) -> None: ...
         def glNormal3bv(self, v: Sequence[int], /) -> None: ...
         def glNormal3s(self, x: int, y: int, z: int, /) -> None: ...
@@ -273,6 +309,7 @@ class Context:
         self.point_size = 1.0
         self.current_color = np.array([1.0, 1.0, 1.0, 1.0])
         self.current_normal = np.array([0.0, 0.0, 1.0])
+        self.current_tex_coords = np.array([0.0, 0.0, 0.0, 1.0])
         #: Current values an array draw left unspecified (pipeline.UNSPECIFIED_COLOR | _NORMAL)
         #: until set again: "Vertex attributes that are modified by glDrawArrays have an
         #: unspecified value after glDrawArrays returns" (glDrawArrays, glDrawElements pages).
@@ -288,6 +325,8 @@ class Context:
         self.alpha_func = (enums.GL_ALWAYS, 0.0)
         self.logic_op = enums.GL_COPY
         self.polygon_offset = (0.0, 0.0)
+        #: glPolygonMode's front and back modes (§3.5.4); the rasterizer fills polygons only.
+        self.polygon_mode = (enums.GL_FILL, enums.GL_FILL)
         self.client_enabled: set[int] = set()
         self.arrays: dict[int, ClientArray] = {}
         self.render_mode = enums.GL_RENDER
@@ -348,12 +387,17 @@ class Context:
     def is_on(self, cap: int) -> bool:
         return cap in self.enabled
 
-    def note_unapplied(self, caps: frozenset[int]) -> None:
+    def note_unapplied(self, caps: frozenset[int], drawing: bool = True) -> None:
         """Name in ``unmodelled`` the state of a draw or clear that the rasterizer does not apply:
-        those of ``caps`` that are on, and a colour mask other than all true (fragment.py)."""
+        those of ``caps`` that are on, a colour mask other than all true (fragment.py) and, for a
+        draw, a polygon mode other than GL_FILL (§3.5.4: polygons drawn as points or lines; named
+        for any draw, the polygons' facing being the pipeline's to know)."""
         self.unmodelled.update(enum_name(cap) for cap in self.enabled & caps)
         if not self.color_mask.all():
             self.unmodelled.add("glColorMask")
+        if drawing:
+            self.unmodelled.update(f"glPolygonMode {enum_name(mode)}" for mode in self.polygon_mode
+                                   if mode != enums.GL_FILL)
 
     # -- lights (§2.14.2) ---------------------------------------------------------------------
 
@@ -659,6 +703,11 @@ class Context:
         self.current_normal = _normalized(_parameters(values, count, gl_type, function), gl_type)
         self.unspecified &= ~UNSPECIFIED_NORMAL
 
+    def _tex_coord(self, values: Any, count: int, gl_type: int, function: str) -> None:
+        coords = np.array([0.0, 0.0, 0.0, 1.0])
+        coords[:count] = _parameters(values, count, gl_type, function)   # integers as given
+        self.current_tex_coords = coords
+
     def _vertex(self, values: Any, count: int, gl_type: int, function: str) -> None:
         position = np.array([0.0, 0.0, 0.0, 1.0])
         position[:count] = _parameters(values, count, gl_type, function)   # integers as given
@@ -946,6 +995,18 @@ class Context:
         self.polygon_offset = (float(np.float32(factor)), float(np.float32(units)))
 
     @_entry()
+    def glPolygonMode(self, face: int, mode: int) -> None:
+        """§3.5.4: the mode of front, back or both faces' polygons; GL_FILL is what the model
+        rasterizes, GL_POINT and GL_LINE are held and leave a draw's pixels unmodelled."""
+        if int(face) not in (enums.GL_FRONT, enums.GL_BACK, enums.GL_FRONT_AND_BACK):
+            raise invalid_enum("glPolygonMode", "face", face)
+        if int(mode) not in (enums.GL_POINT, enums.GL_LINE, enums.GL_FILL):
+            raise invalid_enum("glPolygonMode", "mode", mode)
+        front, back = self.polygon_mode
+        self.polygon_mode = (front if int(face) == enums.GL_BACK else int(mode),
+                             back if int(face) == enums.GL_FRONT else int(mode))
+
+    @_entry()
     def glClear(self, mask: int) -> None:
         known = enums.GL_COLOR_BUFFER_BIT | enums.GL_DEPTH_BUFFER_BIT | enums.GL_STENCIL_BUFFER_BIT \
             | enums.GL_ACCUM_BUFFER_BIT
@@ -954,7 +1015,7 @@ class Context:
         if self.render_mode != enums.GL_RENDER:
             return
         # The scissor test and the colour mask apply to clearing (§4.2.3); the model applies neither.
-        self.note_unapplied(frozenset({enums.GL_SCISSOR_TEST}))
+        self.note_unapplied(frozenset({enums.GL_SCISSOR_TEST}), drawing=False)
         # The depth mask applies to clearing too (§4.2.3).
         self.framebuffer.clear(bool(mask & enums.GL_COLOR_BUFFER_BIT),
                                bool(mask & enums.GL_DEPTH_BUFFER_BIT) and self.depth_mask,

@@ -36,6 +36,7 @@ if TYPE_CHECKING:
 MODELLED_CAPS = frozenset({
     enums.GL_LIGHTING, enums.GL_COLOR_MATERIAL, enums.GL_NORMALIZE, enums.GL_RESCALE_NORMAL,
     enums.GL_CULL_FACE, enums.GL_DEPTH_TEST, enums.GL_DITHER,
+    enums.GL_AUTO_NORMAL,       # evaluators' normals only (§5.1), and the model has no evaluators
     *range(enums.GL_LIGHT0, enums.GL_LIGHT0 + GL_MAX_LIGHTS),
 })
 #: Capabilities accepted so that real programs replay unchanged, but not rasterized: with one of
@@ -45,7 +46,7 @@ UNMODELLED_CAPS = frozenset({
     enums.GL_LINE_SMOOTH, enums.GL_LINE_STIPPLE, enums.GL_POINT_SMOOTH, enums.GL_POLYGON_SMOOTH,
     enums.GL_POLYGON_STIPPLE, enums.GL_POLYGON_OFFSET_FILL, enums.GL_POLYGON_OFFSET_LINE,
     enums.GL_POLYGON_OFFSET_POINT, enums.GL_SCISSOR_TEST, enums.GL_STENCIL_TEST,
-    enums.GL_TEXTURE_1D, enums.GL_TEXTURE_2D, enums.GL_AUTO_NORMAL, enums.GL_INDEX_LOGIC_OP,
+    enums.GL_TEXTURE_1D, enums.GL_TEXTURE_2D, enums.GL_INDEX_LOGIC_OP,
     enums.GL_MULTISAMPLE, enums.GL_SAMPLE_ALPHA_TO_COVERAGE, enums.GL_SAMPLE_COVERAGE,
     *range(enums.GL_CLIP_PLANE0, enums.GL_CLIP_PLANE0 + 6),
 })

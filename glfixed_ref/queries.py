@@ -40,6 +40,7 @@ class QueryTable:
         self.table: dict[int, Callable[[], object]] = {
             enums.GL_CURRENT_COLOR: lambda: c.current_color,
             enums.GL_CURRENT_NORMAL: lambda: c.current_normal,
+            enums.GL_CURRENT_TEXTURE_COORDS: lambda: c.current_tex_coords,
             enums.GL_LIGHT_MODEL_AMBIENT: lambda: c.light_model.ambient,
             enums.GL_LIGHT_MODEL_LOCAL_VIEWER: lambda: c.light_model.local_viewer,
             enums.GL_LIGHT_MODEL_TWO_SIDE: lambda: c.light_model.two_side,
@@ -82,6 +83,7 @@ class QueryTable:
             enums.GL_LOGIC_OP_MODE: lambda: c.logic_op,
             enums.GL_POLYGON_OFFSET_FACTOR: lambda: c.polygon_offset[0],
             enums.GL_POLYGON_OFFSET_UNITS: lambda: c.polygon_offset[1],
+            enums.GL_POLYGON_MODE: lambda: c.polygon_mode,
             enums.GL_RED_BITS: lambda: 8, enums.GL_GREEN_BITS: lambda: 8,
             enums.GL_BLUE_BITS: lambda: 8, enums.GL_ALPHA_BITS: lambda: 8,
             enums.GL_DEPTH_BITS: lambda: 24,

@@ -1,8 +1,9 @@
 """The immediate-mode forms of GL 1.5 §2.7 and glArrayElement (§2.8) against the specification.
 
-Every Vertex[234][sifd][v], Normal3[bsifd][v] and Color[34][bsifd ub us ui][v] is an entry point
-of the model and of scene files; integer normals and colours are converted by Table 2.9 (signed
-c: (2c + 1)/(2^b - 1), unsigned c: c/(2^b - 1)), integer coordinates are taken as given.
+Every Vertex[234][sifd][v], TexCoord[1234][sifd][v], Normal3[bsifd][v] and
+Color[34][bsifd ub us ui][v] is an entry point of the model and of scene files; integer normals
+and colours are converted by Table 2.9 (signed c: (2c + 1)/(2^b - 1), unsigned c: c/(2^b - 1)),
+integer coordinates (vertex and texture) are taken as given.
 Expected values are worked by hand in each test.
 """
 
@@ -29,6 +30,7 @@ from glfixed_ref import Context
 #: §2.7's declarations: command -> (component counts, type suffixes); each also with "v".
 SPEC_FORMS = {
     "glVertex": ("234", ("s", "i", "f", "d")),
+    "glTexCoord": ("1234", ("s", "i", "f", "d")),
     "glNormal": ("3", ("b", "s", "i", "f", "d")),
     "glColor": ("34", ("b", "s", "i", "f", "d", "ub", "us", "ui")),
 }
@@ -45,14 +47,15 @@ def _count(name: str) -> int:
 def test_every_form_is_an_entry_point_of_the_model_and_of_scenes() -> None:
     attribute_entry_points = {n for n in ENTRY_POINTS if n.startswith(tuple(SPEC_FORMS))} - POINTERS
     assert attribute_entry_points == set(FORMS)
-    assert len(FORMS) == 24 + 10 + 32
+    assert len(FORMS) == 24 + 32 + 10 + 32
     assert "glArrayElement" in ENTRY_POINTS
 
 
 @pytest.mark.parametrize("name", FORMS)
 def test_each_form_has_its_signature_and_docstring(name: str) -> None:
     entry = getattr(Context, name)
-    components = {"glVertex": "xyzw", "glNormal": "xyz", "glColor": "rgba"}[name[:name.index(str(_count(name)))]]
+    components = {"glVertex": "xyzw", "glTexCoord": "strq", "glNormal": "xyz",
+                  "glColor": "rgba"}[name[:name.index(str(_count(name)))]]
     expected = ["v"] if name.endswith("v") else list(components[:_count(name)])
     assert list(inspect.signature(entry).parameters) == ["self", *expected]
     assert entry.__name__ == name and entry.__doc__.startswith(f"{name}(") and "§2.7" in entry.__doc__
@@ -142,6 +145,48 @@ def test_integer_vertices_are_taken_as_given(call: tuple, window: tuple) -> None
 
     ((token, vertices),) = feedback(_window_context(), draw, gl.GL_3D)
     assert token == gl.GL_POINT_TOKEN and vertices.tolist() == [list(window)]
+
+
+@pytest.mark.parametrize("call, expected", [
+    (("glTexCoord1i", -3), (-3, 0, 0, 1)),                  # t and r 0, q 1 where not given (§2.7)
+    (("glTexCoord2sv", [7, -8]), (7, -8, 0, 1)),            # integers taken as given, not normalized
+    (("glTexCoord3f", 0.5, 0.25, -2), (0.5, 0.25, -2, 1)),
+    (("glTexCoord4dv", [1, 2, 3, 4]), (1, 2, 3, 4)),
+    (("glTexCoord2f", 0.1, 0), (float(np.float32(0.1)), 0, 0, 1)),   # through a GLfloat
+])
+def test_texture_coordinates_are_current_state(call: tuple, expected: tuple) -> None:
+    """§2.7: TexCoord sets the current texture coordinates (s, t, r, q), initially (0, 0, 0, 1);
+    GL_CURRENT_TEXTURE_COORDS reads them (§6.2, Table 6.5), and the current group saves them."""
+    ctx = Context()
+    assert ctx.glGetDoublev(gl.GL_CURRENT_TEXTURE_COORDS).tolist() == [0, 0, 0, 1]
+    ctx.glPushAttrib(gl.GL_CURRENT_BIT)
+    getattr(ctx, call[0])(*call[1:])
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    assert ctx.glGetDoublev(gl.GL_CURRENT_TEXTURE_COORDS).tolist() == list(expected)
+    ctx.glPopAttrib()
+    assert ctx.glGetDoublev(gl.GL_CURRENT_TEXTURE_COORDS).tolist() == [0, 0, 0, 1]
+
+
+def test_texture_coordinates_change_no_vertex_and_no_pixel() -> None:
+    """With texturing off (§3.8.15: no texture unit enabled), texture coordinates take no part in
+    lighting, feedback colours or pixels: the same triangle with and without glTexCoord calls."""
+    def draw(ctx: Context, tex: bool) -> None:
+        ctx.glBegin(gl.GL_TRIANGLES)
+        for x, y in ((-1, -1), (1, -1), (0, 1)):
+            if tex:
+                ctx.glTexCoord2f(x, y)
+            ctx.glVertex2f(x, y)
+        ctx.glEnd()
+
+    images = []
+    for tex in (False, True):
+        ctx = _lit_context()
+        draw(ctx, tex)
+        images.append(ctx.glReadPixels(0, 0, ctx.width, ctx.height, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE))
+        assert not ctx.unmodelled
+    assert np.array_equal(*images) and images[0].any()
+    assert [v.tolist() for _, v in feedback(_lit_context(), lambda c: draw(c, True), gl.GL_3D_COLOR)] == \
+        [v.tolist() for _, v in feedback(_lit_context(), lambda c: draw(c, False), gl.GL_3D_COLOR)]
 
 
 def test_colour3_sets_alpha_one_and_integer_colours_are_tracked() -> None:

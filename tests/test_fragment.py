@@ -132,3 +132,61 @@ def test_an_enable_the_model_does_not_apply_still_answers_its_queries() -> None:
     assert ctx.glGetBooleanv(gl.GL_FOG).tolist() == [1] and ctx.glIsEnabled(gl.GL_FOG)
     assert ctx.glGetIntegerv(gl.GL_SCISSOR_TEST).tolist() == [0]
     assert ctx.glGetError() == gl.GL_NO_ERROR
+
+
+# -- glPolygonMode (§3.5.4) and GL_AUTO_NORMAL (§5.1) ---------------------------------------------
+
+def test_polygon_mode_is_held_queried_and_saved_by_the_polygon_group() -> None:
+    """§3.5.4: each face's mode, initially GL_FILL (§6.2, Table 6.12: GL_POLYGON_MODE, front then
+    back, in the polygon group); a face of GL_FRONT or GL_BACK sets that face alone."""
+    ctx = Context()
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_FILL, gl.GL_FILL]
+    ctx.glPushAttrib(gl.GL_POLYGON_BIT)
+    ctx.glPolygonMode(gl.GL_BACK, gl.GL_LINE)
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_FILL, gl.GL_LINE]
+    ctx.glPolygonMode(gl.GL_FRONT, gl.GL_POINT)
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_POINT, gl.GL_LINE]
+    ctx.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_LINE, gl.GL_LINE]
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    ctx.glPopAttrib()
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_FILL, gl.GL_FILL]
+
+
+@pytest.mark.parametrize("face, mode", [(gl.GL_FRONT_AND_BACK, gl.GL_TRIANGLES), (gl.GL_LEFT, gl.GL_LINE),
+                                        (gl.GL_FRONT_AND_BACK, gl.GL_POLYGON)])
+def test_a_bad_polygon_mode_is_an_invalid_enum_and_changes_nothing(face: int, mode: int) -> None:
+    """§3.5.4: face is FRONT, BACK or FRONT_AND_BACK, mode POINT, LINE or FILL; anything else is
+    GL_INVALID_ENUM (§2.5) and the call is ignored."""
+    ctx = Context()
+    ctx.glPolygonMode(gl.GL_FRONT, gl.GL_LINE)
+    ctx.glPolygonMode(face, mode)
+    assert ctx.glGetError() == gl.GL_INVALID_ENUM
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_LINE, gl.GL_FILL]
+
+
+def test_polygon_mode_inside_begin_end_is_an_invalid_operation() -> None:
+    ctx = Context()
+    ctx.glBegin(gl.GL_TRIANGLES)
+    ctx.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
+    ctx.glEnd()
+    assert ctx.glGetError() == gl.GL_INVALID_OPERATION
+    assert ctx.glGetIntegerv(gl.GL_POLYGON_MODE).tolist() == [gl.GL_FILL, gl.GL_FILL]
+
+
+@pytest.mark.parametrize("mode", [gl.GL_POINT, gl.GL_LINE])
+def test_a_draw_in_a_polygon_mode_other_than_fill_is_not_predicted(mode: int) -> None:
+    """The rasterizer fills polygons only: points or lines at a polygon's vertices or edges
+    (§3.5.4) leave the draw's pixels unmodelled, with the mode as the reason."""
+    ctx = _drawn([("glPolygonMode", gl.GL_BACK, mode)])
+    assert ctx.unmodelled == {f"glPolygonMode {'GL_POINT' if mode == gl.GL_POINT else 'GL_LINE'}"}
+
+
+def test_fill_mode_and_auto_normal_leave_the_pixels_predicted() -> None:
+    """GL_FILL is the default rasterization (§3.5.4); GL_AUTO_NORMAL only makes normals for
+    evaluated surfaces (§5.1: EvalMesh2 and EvalPoint2 with MAP2_VERTEX_3/4), so with neither in
+    a draw the triangle fills, white with lighting off (the default colour, §2.7)."""
+    ctx = _drawn([("glPolygonMode", gl.GL_FRONT_AND_BACK, gl.GL_FILL), ("glEnable", gl.GL_AUTO_NORMAL)])
+    assert ctx.glIsEnabled(gl.GL_AUTO_NORMAL) and ctx.glGetError() == gl.GL_NO_ERROR
+    assert not ctx.unmodelled
+    assert np.all(ctx.glReadPixels(1, 1, 1, 1, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE) == 255)

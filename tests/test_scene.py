@@ -72,6 +72,8 @@ BAD: list[tuple[str, str, str | None, int | None, str]] = [
     ("call-empty", with_call("setup", 1, []), "setup", 1, "expected a call"),
     ("call-name-not-string", with_call("setup", 0, [7, 1]), "setup", 0, "expected a call"),
     ("unknown-entry-point", with_call("setup", 0, ["glEnabel", "GL_LIGHTING"]), "setup", 0, "unknown entry point 'glEnabel' (did you mean glEnable?)"),
+    ("unmodelled-entry-point", with_call("setup", 0, ["glPolygonStipple", [0]]), "setup", 0,
+     "unknown entry point 'glPolygonStipple': the model does not implement that command"),
     ("runner-call", with_call("draw", 0, ["glRenderMode", "GL_FEEDBACK"]), "draw", 0, "performed by the runner"),
     ("not-a-query", with_call("queries", 0, ["glEnable", "GL_LIGHT0"]), "queries", 0, "is not a query"),
     ("unknown-enum", with_call("draw", 3, ["glLightf", "GL_LIHGT0", "GL_SPOT_CUTOFF", 1.0]), "draw", 3,
@@ -118,6 +120,17 @@ def test_bad_file(tmp_path: Path, text: str, section: str | None, index: int | N
     assert words in error.message
     where = f"{section}[{index}]" if index is not None else section
     assert str(error) == ": ".join(p for p in (str(path), where, error.message) if p is not None)
+
+
+@pytest.mark.parametrize("name", ["glPolygonStipple", "glTexImage2D", "glLineWidth", "glTexGeni", "glRectf"])
+def test_an_unmodelled_command_is_not_called_a_misspelling(tmp_path: Path, name: str) -> None:
+    """A command the model lacks gets no suggestion of another that merely shares a stem or a
+    suffix with it (glPolygonStipple is no misspelt glPolygonOffset, glRectf no glRotatef)."""
+    path = tmp_path / "x.json"
+    path.write_text(with_call("setup", 0, [name]))
+    with pytest.raises(SceneError) as raised:
+        load_scene(path)
+    assert "did you mean" not in raised.value.message and "does not implement" in raised.value.message
 
 
 def test_message_reads_like_the_design(tmp_path: Path) -> None:
