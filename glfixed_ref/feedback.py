@@ -61,7 +61,9 @@ class FeedbackBuffer:
         if has_color:
             values.extend(float(c) for c in color)
         if self.kind in _TEXTURE_TYPES:
-            values.extend((0.0, 0.0, 0.0, 1.0))   # the current texture coordinates' default
+            # The texture coordinates' default: vertices do not carry glTexCoord's values through
+            # the pipeline (not modelled; the suite's feedback is GL_3D_COLOR, replay.py).
+            values.extend((0.0, 0.0, 0.0, 1.0))
         return values
 
     def primitive(self, kind: str, window: np.ndarray, clip_w: np.ndarray, color: np.ndarray,

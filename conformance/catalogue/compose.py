@@ -24,7 +24,8 @@ FAMILIES: dict[str, str] = {
     "lightmodel": "every glLightModel parameter and value class",
     "colormaterial": "glColorMaterial: every face and mode, tracking and its errors",
     "attrib": "glPushAttrib/glPopAttrib: each group restores its state and leaves the rest; the stack's errors",
-    "fragment": "per-fragment state held but not applied: each setter, its errors and queries, its attribute groups",
+    "fragment": "per-fragment state held but not applied, and state that changes no pixel of a lit draw (texture "
+                "coordinates, GL_AUTO_NORMAL, GL_FILL): each setter, its errors and queries, its attribute groups",
     "primitive": "every primitive type, shading, draw path (immediate, arrays, elements) and projection",
     "lambert": "sweep: the angle between the normal and a directional light",
     "specular": "sweep: the specular exponent (shininess)",

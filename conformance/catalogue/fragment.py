@@ -1,11 +1,13 @@
 """The "fragment" family: per-fragment state the model holds but does not apply (GL 1.5 §4.1,
-§3.5.5; ``glfixed_ref/fragment.py``).
+§3.5.5; ``glfixed_ref/fragment.py``), and state that changes none of a lit draw's pixels.
 
 Each case sets one piece of it (the scissor box, colour mask, blend function, alpha test, logic
 op, polygon offset), with its enable where it has one, and queries it back; the scene is lit, so
 the vertex layer judges the lighting while the pixel layer is skipped wherever the state is in
-effect.  The invalid calls check the errors of each setter, and the attribute groups that save
-this state (colour buffer, scissor, polygon) are pushed and popped over it.
+effect.  Texture coordinates with texturing off (§2.7, §3.8.15), GL_AUTO_NORMAL without
+evaluators (§5.1) and glPolygonMode's GL_FILL (§3.5.4) change no pixel: those cases have their
+pixels judged too.  The invalid calls check the errors of each setter, and the attribute groups
+that save this state (colour buffer, scissor, polygon, current, eval) are pushed and popped over it.
 """
 
 from __future__ import annotations
@@ -34,6 +36,9 @@ QUERIES: list[Call] = [
     ["glGetFloatv", "GL_POLYGON_OFFSET_UNITS"],
     ["glGetBooleanv", "GL_BLEND"],
     ["glGetBooleanv", "GL_SCISSOR_TEST"],
+    ["glGetFloatv", "GL_CURRENT_TEXTURE_COORDS"],
+    ["glGetBooleanv", "GL_AUTO_NORMAL"],
+    ["glGetIntegerv", "GL_POLYGON_MODE"],
 ]
 
 #: (name, calls, what the case shows).  The polygon offset's enable is left off: llvmpipe adds
@@ -49,6 +54,10 @@ SETTINGS: tuple[tuple[str, list[Call], str], ...] = (
     ("alpha-ref-clamped", [["glAlphaFunc", "GL_LESS", 1.5]], "the reference clamped to 1 (§4.1.4)"),
     ("logic-op", [["glEnable", "GL_COLOR_LOGIC_OP"], ["glLogicOp", "GL_XOR"]], "the logic op"),
     ("polygon-offset", [["glPolygonOffset", 1.5, -2.0]], "the offset factor and units"),
+    ("tex-coord", [["glTexCoord3i", 2, -3, 5]], "the current texture coordinates, (2, -3, 5, 1) (§2.7)"),
+    ("auto-normal", [["glEnable", "GL_AUTO_NORMAL"]], "GL_AUTO_NORMAL, which only evaluators read (§5.1)"),
+    ("polygon-mode-fill", [["glPolygonMode", "GL_FRONT", "GL_POINT"], ["glPolygonMode", "GL_FRONT_AND_BACK", "GL_FILL"]],
+     "glPolygonMode of both faces back to GL_FILL after the front's GL_POINT (§3.5.4)"),
 )
 
 #: (name, call, the error): each setter's invalid values.
@@ -58,12 +67,20 @@ INVALID: tuple[tuple[str, Call, str], ...] = (
     ("blend-bad-destination", ["glBlendFunc", "GL_ONE", "GL_EQUAL"], "GL_INVALID_ENUM"),
     ("alpha-bad-func", ["glAlphaFunc", "GL_ONE", 0.5], "GL_INVALID_ENUM"),
     ("logic-bad-op", ["glLogicOp", "GL_ONE"], "GL_INVALID_ENUM"),
+    ("polygon-mode-bad-face", ["glPolygonMode", "GL_LEFT", "GL_LINE"], "GL_INVALID_ENUM"),
+    ("polygon-mode-bad-mode", ["glPolygonMode", "GL_FRONT_AND_BACK", "GL_TRIANGLES"], "GL_INVALID_ENUM"),
 )
 
 
-def _case(name: str, setup: list[Call], description: str) -> Case:
+def _case(name: str, setup: list[Call], description: str, drawn: list[Call] | None = None) -> Case:
     return case("fragment", f"{name}-smooth", setup=[*CONTEXT, *setup], queries=QUERIES,
-                draw=draw(mesh("triangles")), description=description)
+                draw=drawn or draw(mesh("triangles")), description=description)
+
+
+def _with_tex_coords(calls: list[Call]) -> list[Call]:
+    """``calls`` with a glTexCoord2f of each vertex's x and y before its glVertex."""
+    return [c for call in calls
+            for c in ([["glTexCoord2f", *call[1:3]], call] if call[0].startswith("glVertex") else [call])]
 
 
 def cases() -> list[Case]:
@@ -71,11 +88,16 @@ def cases() -> list[Case]:
     settings = [_case(name, calls, f"Sets {shows}; the queries read it back, the lit vertices are "
                                    "judged, the pixels only where the state is not in effect.")
                 for name, calls, shows in SETTINGS]
+    per_vertex = [_case("tex-coord-per-vertex", [], "A glTexCoord2f before every vertex: with texturing off, "
+                        "the lit vertices and the pixels are those of the draw without them (§3.8.15).",
+                        _with_tex_coords(draw(mesh("triangles"))))]
     invalid = [_case(name, [call], f"{call[0]} with an invalid value: {error}, and the state stays the default.")
                for name, call, error in INVALID]
     changed = [call for _, calls, _ in SETTINGS for call in calls]
-    groups = enums.GL_COLOR_BUFFER_BIT | enums.GL_SCISSOR_BIT | enums.GL_POLYGON_BIT
-    pushed = [_case("push-pop", [["glPushAttrib", groups], *changed, ["glPopAttrib"]],
-                    "All of it changed inside glPushAttrib of the colour-buffer, scissor and polygon groups: "
-                    "the pop brings back every default (§6.1.14).")]
-    return [*settings, *invalid, *pushed]
+    groups = enums.GL_COLOR_BUFFER_BIT | enums.GL_SCISSOR_BIT | enums.GL_POLYGON_BIT | enums.GL_CURRENT_BIT \
+        | enums.GL_EVAL_BIT
+    pushed = [_case("push-pop", [["glPushAttrib", groups], *changed, ["glPolygonMode", "GL_BACK", "GL_LINE"],
+                                 ["glPopAttrib"]],
+                    "All of it changed inside glPushAttrib of the colour-buffer, scissor, polygon, current and "
+                    "eval groups: the pop brings back every default (§6.1.14).")]
+    return [*settings, *per_vertex, *invalid, *pushed]
