@@ -2,7 +2,7 @@
 
     conformance run [--backend NAME]... [--select GLOB]... [--scene FILE]... [--catalogue] [--jobs N] [--out DIR] [--resume]
     conformance list [--select GLOB]... [--scene FILE]... [--catalogue]
-    conformance show CASE [--scene FILE]...
+    conformance show CASE [--scene FILE]... [--images DIR [--backend NAME]]
     conformance report DIR
     conformance compare OLD NEW --out DIR
     conformance bench [--out DIR]
@@ -24,11 +24,13 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+
 from . import catalogue
 from .backends import BACKENDS
 from .compare import UNEXPECTED, breakdown, pixel_figures
 from .model import run_model
-from .runner import DEFAULT_BACKEND, DEFAULT_TIMEOUT_S, RunConfig, run, select
+from .runner import DEFAULT_BACKEND, DEFAULT_TIMEOUT_S, RunConfig, model_for, run, select, slug
 from .scene import Case, SceneError, decode, load_scene
 
 
@@ -60,6 +62,11 @@ def _parser() -> argparse.ArgumentParser:
     show.add_argument("case")
     show.add_argument("--scene", action="append", default=[], metavar="FILE",
                       help="a scene file, or a folder of them, to look the case up in (the catalogue's are found anyway)")
+    show.add_argument("--images", type=Path, metavar="DIR",
+                      help="write the model's prediction, its bounds lo and hi, the driver's image, their "
+                           "difference and the mask (red: outside the bound) as PNG files into DIR")
+    show.add_argument("--backend", default=DEFAULT_BACKEND, metavar="NAME",
+                      help=f"the driver whose image --images writes (default {DEFAULT_BACKEND})")
     rep = sub.add_parser("report", help="write the HTML report of existing results")
     rep.add_argument("dir", type=Path)
     rep.add_argument("--all-images", action="store_true")
@@ -197,7 +204,45 @@ def cmd_show(args: argparse.Namespace) -> int:
         terms = breakdown(record)
         if terms:
             print("    " + json.dumps(terms))
+    if args.images is not None:
+        _write_images(case, args.backend, args.images)
     return 2 if errors else 0
+
+
+def _write_images(case: Case, backend: str, folder: Path) -> None:
+    """``show --images``: the case's pixel pass on the model (as it predicts ``backend``) and on
+    the driver, written as ``folder/<case>-reference.png`` (the prediction), ``-lo.png``,
+    ``-hi.png`` (its bound), ``-actual.png`` (the driver's), ``-difference.png`` and ``-mask.png``
+    (``report.images.MASK_CLASSES``: red where the driver is outside the bound)."""
+    from . import expectations
+    from .report.images import MASK_CLASSES, PixelArrays, mask_classes, opaque, save_png, write_images
+    from .worker import Worker
+
+    if backend not in BACKENDS:
+        raise UsageError(f"conformance show: unknown backend {backend!r}; choose from {', '.join(BACKENDS)}")
+    scene = decode(case.scene, case.id)
+    model = model_for(scene, backend, expectations.load(backend), passes=("pixels",))
+    with Worker(backend) as worker:
+        result = worker.run(scene, ("pixels",))
+    if result.status != "ok" or result.observation is None or result.observation.pixels is None:
+        raise UsageError(f"conformance show: {backend} gave no image of {case.id} ({result.status}: {result.message})")
+    actual = result.observation.pixels
+    folder.mkdir(parents=True, exist_ok=True)
+    stem = folder / slug(case.id)
+    if model.unmodelled or model.pixel_lo is None or model.pixel_hi is None or model.observation.pixels is None:
+        save_png(opaque(actual), stem.with_name(f"{stem.name}-actual.png"))
+        print(f"\n{backend}'s image: {stem}-actual.png; the model predicts no pixels here "
+              f"(it does not render {', '.join(model.unmodelled) or 'this scene'})")
+        return
+    reasons = model.pixel_reasons if model.pixel_reasons is not None else np.zeros(actual.shape[:2], np.uint8)
+    arrays = PixelArrays(model.observation.pixels, model.pixel_lo, model.pixel_hi, reasons, actual)
+    names = write_images(arrays, stem)
+    for kind, bound in (("lo", model.pixel_lo), ("hi", model.pixel_hi)):
+        names[kind] = f"{stem.name}-{kind}.png"
+        save_png(opaque(bound), folder / names[kind])
+    outside = int(np.count_nonzero(mask_classes(arrays) == [key for key, _, _ in MASK_CLASSES].index("outside")))
+    print(f"\n{backend}: {outside} of {actual.shape[0] * actual.shape[1]} pixels outside the model's bound; "
+          f"images in {folder}: {', '.join(names[k] for k in ('reference', 'lo', 'hi', 'actual', 'difference', 'mask'))}")
 
 
 def cmd_report(args: argparse.Namespace) -> int:

@@ -83,8 +83,7 @@ def evaluate_case(case: Case, backend: str, run_gl: Callable[[dict[str, Any], tu
     start = time.perf_counter()
     scene = decode(case.scene, case.id)
     try:
-        model = run_model(scene, shading=BACKENDS[backend].model_shading if backend in BACKENDS else "gouraud",
-                          rasterizer=expected.rasterizer)
+        model = model_for(scene, backend, expected)
     except Exception as error:  # noqa: BLE001 - a model bug must not stop the run; it is a failure
         reason = f"the model raised {type(error).__name__}: {error}"
         failed = {name: LayerResult("fail", reason) for name in ("errors", "queries", "vertices", "pixels")}
@@ -135,6 +134,14 @@ def evaluate_case(case: Case, backend: str, run_gl: Callable[[dict[str, Any], tu
                   "every layer within its rule" if verdict == "pass" else "")
     info = result.observation.info if result.observation else {}
     return CaseOutcome(_record(case, backend, verdict, reason, layers, counts, info, start), model, pixel_obs)
+
+
+def model_for(scene: dict[str, Any], backend: str, expected: expectations.Expectations,
+              passes: Sequence[str] = ("feedback", "pixels")) -> ModelRun:
+    """The model's run of a decoded scene as it predicts ``backend``: that backend's shading
+    (per vertex, or per pixel for a +glsl variant) and its expectations' rasterizer profile."""
+    return run_model(scene, passes, shading=BACKENDS[backend].model_shading if backend in BACKENDS else "gouraud",
+                     rasterizer=expected.rasterizer)
 
 
 def _record(case: Case, backend: str, verdict: str, reason: str, layers: dict[str, LayerResult],

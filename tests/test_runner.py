@@ -10,7 +10,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+from PIL import Image
 
 from conformance import catalogue, expectations
 from conformance.compare import FLAT_UNSHADED, compare_vertices
@@ -336,3 +338,33 @@ def test_a_quad_with_its_apex_repeated_is_split_as_given(tmp_path: Path) -> None
     (record,) = results["cases"]
     assert record["verdict"] == "pass", record["reason"]
     assert record["pixels"]["outside"] == 0 and record["pixels"]["exact"] == record["pixels"]["total"]
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("backend, driver, outside", [("osmesa-llvmpipe", 214, 0), ("faulty-offby", 218, 48)])
+def test_show_writes_the_prediction_its_bounds_the_drivers_image_and_the_mask(tmp_path: Path, backend: str,
+                                                                              driver: int, outside: int) -> None:
+    """A quad over the whole 8 x 6 window, its normal at the directional GL_LIGHT0 (defaults
+    otherwise, §2.14.1): 0.2 · 0.2 (scene ambient · material ambient) + 0.8 · 1 (diffuse, n·VP = 1)
+    = 0.84, 0.84 · 255 = 214.2, so 214 in R, G and B and alpha 1 (the diffuse alpha).
+    faulty-offby scales the light's diffuse by 1.02: 0.04 + 0.816 = 0.856, 218.28, so 218, and
+    every one of the 48 pixels is outside the bound."""
+    scene = {"name": "quad", "size": [8, 6], "tags": ["x"],
+             "setup": [["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"], ["glDisable", "GL_DITHER"]],
+             "queries": [],
+             "draw": [["glBegin", "GL_QUADS"], ["glNormal3f", 0, 0, 1], ["glVertex2f", -1, -1], ["glVertex2f", 1, -1],
+                      ["glVertex2f", 1, 1], ["glVertex2f", -1, 1], ["glEnd"]]}
+    (tmp_path / "quad.json").write_text(json.dumps(scene))
+    shown = _cli("show", "scene/quad", "--scene", str(tmp_path / "quad.json"), "--backend", backend,
+                 "--images", str(tmp_path / "images"))
+    assert shown.returncode == 0, shown.stderr
+    assert f"{backend}: {outside} of 48 pixels outside the model's bound" in shown.stdout
+
+    def png(kind: str) -> np.ndarray:
+        return np.asarray(Image.open(tmp_path / "images" / f"scene__quad-{kind}.png"))
+
+    assert np.all(png("reference") == [214, 214, 214, 255])
+    assert np.all(png("lo")[..., :3] <= 214) and np.all(png("hi")[..., :3] >= 214)
+    assert png("lo").shape == png("hi").shape == (6, 8, 4)
+    assert np.all(png("actual") == [driver, driver, driver, 255])
+    assert np.all(png("mask") == ([230, 0, 0] if outside else [0, 150, 60]))   # MASK_CLASSES: outside, exact
