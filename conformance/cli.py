@@ -1,8 +1,8 @@
 """``python -m conformance`` (also the ``conformance`` console script).
 
-    conformance run [--backend NAME]... [--select GLOB]... [--scene FILE]... [--jobs N] [--out DIR] [--resume]
-    conformance list [--select GLOB]...
-    conformance show CASE
+    conformance run [--backend NAME]... [--select GLOB]... [--scene FILE]... [--catalogue] [--jobs N] [--out DIR] [--resume]
+    conformance list [--select GLOB]... [--scene FILE]... [--catalogue]
+    conformance show CASE [--scene FILE]... [--images DIR [--backend NAME]]
     conformance report DIR
     conformance compare OLD NEW --out DIR
     conformance bench [--out DIR]
@@ -10,6 +10,10 @@
 Exit status: 0 when nothing unexpected happened, 1 when something did (fail, xpass, crash,
 timeout), 2 for bad usage or input (an unknown backend, a malformed scene file).  A malformed
 scene file is reported and left out; the command does the rest, then exits 2.
+
+Cases: the built-in catalogue, or, where ``--scene`` names files or folders, those scene files
+alone (as pytest runs the paths it is given); ``--catalogue`` runs the catalogue beside them.
+``--select`` picks among whichever of the two is run.
 """
 
 from __future__ import annotations
@@ -20,11 +24,13 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+
 from . import catalogue
 from .backends import BACKENDS
 from .compare import UNEXPECTED, breakdown, pixel_figures
 from .model import run_model
-from .runner import DEFAULT_BACKEND, DEFAULT_TIMEOUT_S, RunConfig, run, select
+from .runner import DEFAULT_BACKEND, DEFAULT_TIMEOUT_S, RunConfig, model_for, run, select, slug
 from .scene import Case, SceneError, decode, load_scene
 
 
@@ -40,8 +46,7 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"a backend ({', '.join(n for n in BACKENDS if not n.startswith('faulty-'))}); "
                         f"repeatable; default {DEFAULT_BACKEND}")
     r.add_argument("--select", action="append", default=[], metavar="GLOB", help="case id glob, e.g. 'hard/*'")
-    r.add_argument("--scene", action="append", default=[], metavar="FILE",
-                   help="a scene file, or a folder of them, to run too")
+    _case_options(r)
     r.add_argument("--jobs", type=int, default=2, help="worker processes per backend (default 2)")
     r.add_argument("--out", type=Path, default=Path("reports/latest"), help="output folder")
     r.add_argument("--resume", action="store_true", help="carry on from DIR/results.jsonl")
@@ -52,10 +57,16 @@ def _parser() -> argparse.ArgumentParser:
                    help="also run passes that the expectations mark as known crashes or hangs")
     ls = sub.add_parser("list", help="list case ids")
     ls.add_argument("--select", action="append", default=[], metavar="GLOB")
-    ls.add_argument("--scene", action="append", default=[], metavar="FILE")
+    _case_options(ls)
     show = sub.add_parser("show", help="a case's scene and the model's breakdown of its vertices")
     show.add_argument("case")
-    show.add_argument("--scene", action="append", default=[], metavar="FILE")
+    show.add_argument("--scene", action="append", default=[], metavar="FILE",
+                      help="a scene file, or a folder of them, to look the case up in (the catalogue's are found anyway)")
+    show.add_argument("--images", type=Path, metavar="DIR",
+                      help="write the model's prediction, its bounds lo and hi, the driver's image, their "
+                           "difference and the mask (red: outside the bound) as PNG files into DIR")
+    show.add_argument("--backend", default=DEFAULT_BACKEND, metavar="NAME",
+                      help=f"the driver whose image --images writes (default {DEFAULT_BACKEND})")
     rep = sub.add_parser("report", help="write the HTML report of existing results")
     rep.add_argument("dir", type=Path)
     rep.add_argument("--all-images", action="store_true")
@@ -69,18 +80,41 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _cases(scene_files: Sequence[str]) -> tuple[list[Case], list[str]]:
-    """The catalogue and the scenes of ``scene_files`` (files, or folders of ``*.json`` files),
-    and the message of every file that did not load (printed here; the caller exits 2)."""
-    cases, errors = catalogue.all_cases(), []
+def _case_options(parser: argparse.ArgumentParser) -> None:
+    """``--scene`` and ``--catalogue``, which say what ``run`` and ``list`` take (``_chosen``)."""
+    parser.add_argument("--scene", action="append", default=[], metavar="FILE",
+                        help="a scene file, or a folder of them, to run instead of the catalogue (repeatable)")
+    parser.add_argument("--catalogue", action="store_true",
+                        help="with --scene, run the built-in catalogue as well")
+
+
+def _chosen(args: argparse.Namespace) -> tuple[list[Case], list[str]]:
+    """The cases ``run`` and ``list`` take before ``--select``: the scene files alone where
+    ``--scene`` names any, with the catalogue only under ``--catalogue``; else the catalogue."""
+    return _cases(args.scene, with_catalogue=args.catalogue or not args.scene)
+
+
+def _cases(scene_files: Sequence[str], with_catalogue: bool = True) -> tuple[list[Case], list[str]]:
+    """The catalogue (where ``with_catalogue``) and the scenes of ``scene_files`` (files, or
+    folders of ``*.json`` files), and the message of every file that did not load (printed
+    here; the caller exits 2).  A file whose case id (``scene/<name>``) an earlier file has is
+    one of those: results are kept by case id, so it would overwrite the other's."""
+    cases, errors = catalogue.all_cases() if with_catalogue else [], []
+    loaded_from: dict[str, Path] = {}
     for path in scene_files:
         files = sorted(Path(path).glob("*.json")) if Path(path).is_dir() else [Path(path)]
         for file in files:
             try:
-                cases.append(load_scene(file))
+                case = load_scene(file)
+                if case.id in loaded_from:
+                    raise SceneError(file, "name", None, f"{case.scene['name']!r} is also the name of {loaded_from[case.id]}; "
+                                                          "give each scene file its own name (case ids are scene/<name>)")
             except SceneError as error:
                 errors.append(str(error))
                 print(f"conformance: {error}", file=sys.stderr)
+                continue
+            loaded_from[case.id] = file
+            cases.append(case)
     return cases, errors
 
 
@@ -99,12 +133,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise UsageError(f"conformance run: unknown backend {name!r}; choose from {', '.join(BACKENDS)}")
     if args.jobs < 1:
         raise UsageError("conformance run: --jobs must be at least 1")
-    every, scene_errors = _cases(args.scene)
+    every, scene_errors = _chosen(args)
     cases = select(every, args.select)
     if not cases:
         if scene_errors:
             return 2
-        raise UsageError(f"conformance run: no case matches {args.select}; `conformance list` prints the ids")
+        if not args.select:
+            raise UsageError(f"conformance run: no scene file in {', '.join(args.scene)}; a folder's *.json files are read")
+        raise UsageError(f"conformance run: no case matches {args.select}; "
+                         "`conformance list` with the same --select, --scene and --catalogue prints the ids")
     config = RunConfig(backends=backends, out=args.out, jobs=args.jobs, resume=args.resume,
                        timeout_s=args.timeout, all_artifacts=args.all_images, rerun_known=args.rerun_known,
                        command="conformance " + " ".join(sys.argv[1:]), scene_errors=scene_errors)
@@ -148,7 +185,7 @@ def _print_summary(results: dict[str, Any], out: Path) -> None:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    cases, errors = _cases(args.scene)
+    cases, errors = _chosen(args)
     for case in select(cases, args.select):
         print(case.id)
     return 2 if errors else 0
@@ -167,7 +204,45 @@ def cmd_show(args: argparse.Namespace) -> int:
         terms = breakdown(record)
         if terms:
             print("    " + json.dumps(terms))
+    if args.images is not None:
+        _write_images(case, args.backend, args.images)
     return 2 if errors else 0
+
+
+def _write_images(case: Case, backend: str, folder: Path) -> None:
+    """``show --images``: the case's pixel pass on the model (as it predicts ``backend``) and on
+    the driver, written as ``folder/<case>-reference.png`` (the prediction), ``-lo.png``,
+    ``-hi.png`` (its bound), ``-actual.png`` (the driver's), ``-difference.png`` and ``-mask.png``
+    (``report.images.MASK_CLASSES``: red where the driver is outside the bound)."""
+    from . import expectations
+    from .report.images import MASK_CLASSES, PixelArrays, mask_classes, opaque, save_png, write_images
+    from .worker import Worker
+
+    if backend not in BACKENDS:
+        raise UsageError(f"conformance show: unknown backend {backend!r}; choose from {', '.join(BACKENDS)}")
+    scene = decode(case.scene, case.id)
+    model = model_for(scene, backend, expectations.load(backend), passes=("pixels",))
+    with Worker(backend) as worker:
+        result = worker.run(scene, ("pixels",))
+    if result.status != "ok" or result.observation is None or result.observation.pixels is None:
+        raise UsageError(f"conformance show: {backend} gave no image of {case.id} ({result.status}: {result.message})")
+    actual = result.observation.pixels
+    folder.mkdir(parents=True, exist_ok=True)
+    stem = folder / slug(case.id)
+    if model.unmodelled or model.pixel_lo is None or model.pixel_hi is None or model.observation.pixels is None:
+        save_png(opaque(actual), stem.with_name(f"{stem.name}-actual.png"))
+        print(f"\n{backend}'s image: {stem}-actual.png; the model predicts no pixels here "
+              f"(it does not render {', '.join(model.unmodelled) or 'this scene'})")
+        return
+    reasons = model.pixel_reasons if model.pixel_reasons is not None else np.zeros(actual.shape[:2], np.uint8)
+    arrays = PixelArrays(model.observation.pixels, model.pixel_lo, model.pixel_hi, reasons, actual)
+    names = write_images(arrays, stem)
+    for kind, bound in (("lo", model.pixel_lo), ("hi", model.pixel_hi)):
+        names[kind] = f"{stem.name}-{kind}.png"
+        save_png(opaque(bound), folder / names[kind])
+    outside = int(np.count_nonzero(mask_classes(arrays) == [key for key, _, _ in MASK_CLASSES].index("outside")))
+    print(f"\n{backend}: {outside} of {actual.shape[0] * actual.shape[1]} pixels outside the model's bound; "
+          f"images in {folder}: {', '.join(names[k] for k in ('reference', 'lo', 'hi', 'actual', 'difference', 'mask'))}")
 
 
 def cmd_report(args: argparse.Namespace) -> int:
