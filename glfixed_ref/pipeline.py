@@ -495,10 +495,10 @@ class Pipeline:
                                convex, other, optional, two_sided=prim.kind == "polygon" and back is not None)
             elif other is not None:
                 self._optional_feedback(attrs, window, other, back if other else front)
-        elif prim.kind == "line":
-            ctx.unmodelled.add("lines (feedback only)")
         elif not np.all(np.isfinite(window)):
             ctx.framebuffer.undefined()
+        elif prim.kind == "line" and plan is not None:
+            ctx.unmodelled.add("lines under per-pixel shading")
         else:
             order = np.roll(np.arange(len(idx)), -1) if quad_from_v1 else np.arange(len(idx))
             if not convex and not clipped:

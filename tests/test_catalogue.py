@@ -166,7 +166,7 @@ def test_features_are_covered() -> None:
     tags = {t for c in catalogue() for t in c.tags}
     assert tags >= {"flat", "smooth", "perspective", "ortho", "immediate", "arrays", "elements", "spot", "attenuation",
                     "two-side", "local-viewer", "normalize", "rescale-normal", "color-material", "depth-test", "multi-light",
-                    "invalid", "hard", "undefined", "vertex-only", *PRIMITIVES}
+                    "invalid", "hard", "undefined", *PRIMITIVES}
 
 
 def test_every_primitive_with_every_shading_and_draw_path() -> None:

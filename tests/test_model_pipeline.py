@@ -756,3 +756,43 @@ def test_a_vertex_the_program_repeats_keeps_its_colour() -> None:
     expected = np.floor(255 * (weights @ np.array([(0, 0, 1), (0, 1, 0), (1, 1, 1)])) + 0.5)
     assert image[5, 24, :3].tolist() == expected.tolist()
     assert hi[5, 24, 0] > 100 >= expected[0]          # the other split's red is possible
+
+
+def _line_frame(shade: int = gl.GL_SMOOTH) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A red-to-blue unlit segment from window (2.2, 8.3) to (13.6, 8.3) in a 16-pixel window."""
+    ctx = Context(16, 16)
+    ctx.glDisable(gl.GL_DITHER)
+    ctx.glShadeModel(shade)
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    ctx.glBegin(gl.GL_LINES)
+    ctx.glColor3f(1, 0, 0)
+    ctx.glVertex2f(2.2 / 8 - 1, 8.3 / 8 - 1)
+    ctx.glColor3f(0, 0, 1)
+    ctx.glVertex2f(13.6 / 8 - 1, 8.3 / 8 - 1)
+    ctx.glEnd()
+    return (ctx.glReadPixels(0, 0, 16, 16, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE), *ctx.pixel_bounds(0, 0, 16, 16))
+
+
+def test_a_line_is_drawn_by_the_diamond_exit_rule() -> None:
+    """§3.4.1: the segment meets the diamond |x - x_f| + |y - y_f| < 1/2 of the centres
+    (c + 1/2, 8.5) for c + 1/2 in [2.2, 13.6] (L1 distance 0.2), and of no other; p_b = (13.6,
+    8.3) lies in column 13's diamond (0.1 + 0.2), which the rule leaves out: columns 2 to 12 of
+    row 8.  Each colour is interpolated at t = (x_f - 2.2) / 11.4 (column 5: t = 3.3 / 11.4)."""
+    image, _, _ = _line_frame()
+    drawn = np.argwhere(np.any(image[..., :3] > 0, axis=-1))
+    assert drawn.tolist() == [[8, c] for c in range(2, 13)]
+    t = 3.3 / 11.4
+    expected = np.floor(255 * np.array([1 - t, 0, t]) + 0.5)
+    assert np.abs(image[8, 5, :3].astype(float) - expected).max() <= 1     # float32 t, rounding
+
+
+def test_a_line_pixel_is_never_certain_and_a_unit_away_is_possible() -> None:
+    """§3.4.1 lets an implementation move each fragment a unit in x and y, and produce one more
+    or fewer: every pixel of rows 7 to 9, columns 1 to 14 may take the line's colour (hi above
+    the black background), none surely (lo 0); two rows away nothing may.  A fragment a unit
+    from column 2 may take t a unit beyond: red up to 255 at the start, blue from 0."""
+    _, lo, hi = _line_frame()
+    maybe = np.any(hi[..., :3] > 0, axis=-1)
+    assert maybe[7:10, 1:15].all() and not maybe[:6].any() and not maybe[11:].any()
+    assert (lo[..., :3] == 0).all()
+    assert hi[8, 2, 0] == 255

@@ -299,11 +299,14 @@ def test_same_primitive_drawn_twice_compares_exactly():
         assert lo[3, 3, 0] == hi[3, 3, 0] == want
 
 
-def test_lines_are_ignored_and_bad_input_is_named():
+def test_a_line_is_drawn_and_bad_input_is_named():
+    """A segment (0, 0)-(8, 8) passes through the centres (c + 1/2, c + 1/2): the diamond-exit
+    rule (§3.4.1) produces those of c = 0..7 (p_b = (8, 8) is 1 from (7.5, 7.5), outside its
+    diamond), and no other (the centres beside them are at L1 distance 1)."""
     c = np.ones((2, 4))
     line = RasterPrimitive("line", np.array([[0, 0, 0.5], [8, 8, 0.5]]), np.ones(2), c, c, c, False)
     image, *_ = render([line])
-    assert not image.any()
+    assert np.argwhere(image[..., 0] > 0).tolist() == [[k, k] for k in range(8)]
     with pytest.raises(ValueError, match="window"):
         RasterPrimitive("polygon", np.zeros((3, 2)), np.ones(3), np.ones((3, 4)), np.ones((3, 4)), np.ones((3, 4)), False)
     with pytest.raises(ValueError, match="depth_func"):
@@ -335,3 +338,4 @@ def test_polygon_of_many_vertices_takes_the_convex_combination_bound():
     colors = [(r, 0.0, 0.0, 1.0) for r in reds]
     _, lo, hi, why = render([polygon(xy, colors)])
     assert (lo[4, 4, 0], hi[4, 4, 0]) == (51, 153) and why[4, 4] & SPLIT
+

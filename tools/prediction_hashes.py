@@ -94,15 +94,12 @@ def main() -> int:
     if args.compare:
         before = json.loads(args.compare.read_text())
         differ = 0
-        for key in sorted(set(before) | set(now)):
-            if key in now and key not in before and not fnmatch.fnmatchcase(key.split(":", 1)[1], args.select):
-                continue
-            a, b = before.get(key), now.get(key)
-            if key not in now:
-                continue
-            if a != b:
+        for key in sorted(now):
+            if key not in before:
+                print(f"{key}: new (not in {args.compare})")
+            elif before[key] != now[key]:
                 differ += 1
-                changed = sorted(k for k in set(a or {}) | set(b or {}) if (a or {}).get(k) != (b or {}).get(k))
+                changed = sorted(k for k in set(before[key]) | set(now[key]) if before[key].get(k) != now[key].get(k))
                 print(f"{key}: {', '.join(changed)}")
         print(f"{len(now)} case runs compared, {differ} differ")
         return 1 if differ else 0

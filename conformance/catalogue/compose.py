@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
 
 from ..scene import Case
-from .geometry import DRAWERS, LINE_PRIMITIVES, PRIMITIVES, SURFACE_PRIMITIVES, Call
+from .geometry import DRAWERS, PRIMITIVES, SURFACE_PRIMITIVES, Call
 
 #: Every family of the catalogue: id prefix -> what it covers.
 FAMILIES: dict[str, str] = {
@@ -207,8 +207,7 @@ _DRAW_TAGS = {"glBegin": ["immediate"], "glDrawArrays": ["arrays"], "glDrawEleme
 
 def features(calls: Sequence[Call]) -> list[str]:
     """The feature tags of a call list, in a fixed order: shading, primitives, draw paths,
-    projection, lighting features.  "vertex-only" marks scenes that draw lines, whose pixels
-    the comparison does not judge."""
+    projection, lighting features."""
     tags: list[str] = []
     lights: set[Any] = set()
     for call in calls:
@@ -220,8 +219,6 @@ def features(calls: Sequence[Call]) -> list[str]:
             primitive = _MODE_TAGS.get(args[0])
             if primitive is not None:
                 tags.append(primitive)
-                if primitive in LINE_PRIMITIVES:
-                    tags.append("vertex-only")
         elif name == "glFrustum":
             tags.append("perspective")
         elif name == "glOrtho":

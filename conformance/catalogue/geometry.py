@@ -30,7 +30,7 @@ PRIMITIVES: dict[str, str] = {
     "polygons": "GL_POLYGON",
 }
 LINE_PRIMITIVES: frozenset[str] = frozenset({"lines", "line-strips", "line-loops"})
-#: Primitives whose pixels are compared: everything but lines.
+#: Primitives that cover an area: everything but lines.
 SURFACE_PRIMITIVES: tuple[str, ...] = tuple(p for p in PRIMITIVES if p not in LINE_PRIMITIVES)
 
 #: The half-width of the square the builders cover, in object units.

@@ -220,7 +220,7 @@ def _unlit_line_case(primitive: str) -> Case:
     """Unlit lines of rainbow colours: their feedback vertices carry the current colour (§2.14:
     lighting off), a layer softpipe runs (its feedback pass crashes only when lit)."""
     return case("primitive", f"unlit-{primitive}", setup=[], draw=immediate(mesh(primitive).with_colors(rainbow())),
-                lighting=False, description=f"unlit {primitive} with a colour per vertex (feedback only)")
+                lighting=False, description=f"unlit {primitive} with a colour per vertex")
 
 
 def cases() -> list[Case]:
