@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 import glfixed_ref
+from glfixed_ref import arguments
 from glfixed_ref.enums import BY_NAME
 
 #: The GL entry points a scene may call: exactly those the reference model implements.
@@ -218,8 +219,10 @@ def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
     wrong number of arguments, fewer values than its parameter holds, an integer outside its
     GL type) is a SceneError here, not a model failure blamed on the driver later.
 
-    The calls bind to the signatures of ``glfixed_ref.Context``, and all but _DRAWING_CALLS run
-    on a scratch context, whose TypeError says what is malformed: the model raises TypeError for
+    The calls bind to the signatures of ``glfixed_ref.Context``, their arguments are checked
+    against its parameters' GL types as the model checks every call (``glfixed_ref.arguments``),
+    and all but _DRAWING_CALLS run on a scratch context, whose TypeError says what is
+    malformed: the model raises TypeError for
     malformed calls only, whatever the state (what a call gets wrong in GL terms is a GL error,
     recorded when the scene runs).  Anything else the model raises is left for the run to report.
     """
@@ -229,38 +232,17 @@ def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
             entry = getattr(scratch, name)
             signature = inspect.signature(entry).replace(return_annotation=inspect.Signature.empty)
             try:
-                bound = signature.bind(*args)
+                signature.bind(*args)
             except TypeError as error:
                 raise SceneError(path, section, index, f"malformed call: {name}{signature}: {error}") from None
-            for parameter, value in bound.arguments.items():
-                problem = _integer_problem(signature.parameters[parameter].annotation, value)
-                if problem:
-                    raise SceneError(path, section, index, f"malformed call: {name}{signature}: {parameter} {problem}")
-            if name in _DRAWING_CALLS:
-                continue
             try:
-                entry(*args)
+                arguments.check(name, arguments.kinds_of(getattr(glfixed_ref.Context, name)), args)
+                if name not in _DRAWING_CALLS:
+                    entry(*args)
             except TypeError as error:
                 raise SceneError(path, section, index, f"malformed call: {error}") from None
             except Exception:  # noqa: BLE001 - a model failure is the run's to report, not a scene defect
                 pass
-
-
-#: The integers a GLint, GLuint, GLenum, GLsizei or GLbitfield parameter can hold, together.
-_INTEGER_RANGE = (-2**31, 2**32 - 1)
-
-
-def _integer_problem(annotation: Any, value: Any) -> str:
-    """What is wrong with ``value`` for a parameter the model annotates ``int`` (an integer GL
-    type) or ``Sequence[int]``, or "" (other annotations are the run's to check)."""
-    kind = (annotation if isinstance(annotation, str) else getattr(annotation, "__name__", str(annotation)))
-    kind = kind.replace("typing.", "")
-    values = value if kind == "Sequence[int]" and isinstance(value, list) else [value] if kind == "int" else []
-    low, high = _INTEGER_RANGE
-    for v in values:
-        if not (isinstance(v, int) and low <= v <= high):
-            return f"takes a 32-bit integer GL type, got {_shown(value)}"
-    return ""
 
 
 def _check_field(path: str | Path, key: str, value: Any, ok: bool, expected: str) -> None:

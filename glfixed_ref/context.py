@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence, TypeVar
 
 import numpy as np
 
-from . import enums
+from . import arguments, enums
 from . import matrix as mx
 from .attrib import AttribStack
 from .errors import GLError, enum_name, invalid_enum, invalid_operation, invalid_value
@@ -24,6 +24,7 @@ from .feedback import FEEDBACK_TYPES, FeedbackBuffer
 from .fragment import DESTINATION_FACTORS, LOGIC_OPS, SOURCE_FACTORS
 from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, Vertices, material_rows
 from .raster import Framebuffer, Rasterizer, rasterizer_of
+from .tiers import Tier, tier_of
 from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
                     LIGHT_SCALARS, MATERIAL_COLORS, MATERIAL_FACES, MATERIAL_SIZES, QUERY_FACES,
                     ColorMaterial, Light, LightModel, Material, check_light, integer_to_float)
@@ -43,17 +44,24 @@ INDEX_TYPES = (enums.GL_UNSIGNED_BYTE, enums.GL_UNSIGNED_SHORT, enums.GL_UNSIGNE
 
 
 def _entry(inside_begin: bool = False) -> Callable[[F], F]:
-    """Wrap a GL entry point: GL_INVALID_OPERATION between glBegin/glEnd unless ``inside_begin``,
-    and a raised GLError recorded (the first one sticks) with no state changed."""
+    """Wrap a GL entry point: its arguments checked against its annotations (``arguments.py``:
+    a TypeError for what GL's C API could not be given), GL_INVALID_OPERATION between
+    glBegin/glEnd unless ``inside_begin``, and a raised GLError recorded (the first one sticks)
+    or, under ``Context.raise_errors``, raised, with no state changed either way."""
 
     def wrap(function: F) -> F:
+        kinds = arguments.kinds_of(function)
+
         @functools.wraps(function)
         def entry(self: "Context", *args: Any) -> Any:
+            arguments.check(function.__name__, kinds, args)
             try:
                 if self._batch is not None and not inside_begin:
                     raise invalid_operation(function.__name__, "not allowed between glBegin and glEnd")
                 return function(self, *args)
             except GLError as error:
+                if self.raise_errors:
+                    raise
                 self._record(error)
                 return None
         return entry  # type: ignore[return-value]
@@ -164,7 +172,8 @@ class Context:
     """GL 1.x lighting state with the spec's defaults, a vertex pipeline and a framebuffer.
 
     width, height: the window in pixels (the default viewport).  precision: "float64" (the
-    reference), "float32" or "fast", the tier of the lighting evaluation (``tiers.py``).  rasterizer: the
+    reference), "float32" or "fast", the tier of the lighting evaluation, or what else
+    ``tiers.tier_of`` takes (numpy.float64, numpy.float32, a Tier); ``precision`` holds its name.  rasterizer: the
     implementation choices the pixel prediction follows, a name of ``raster.RASTERIZERS``
     ("llvmpipe", "softpipe") or a ``raster.Rasterizer`` (its sub-pixel snapping, its quad split).  Matrix stack depths are implementation
     dependent; the defaults are Mesa's.
@@ -174,6 +183,16 @@ class Context:
     material are interpolated perspective-correctly to each fragment, the normal renormalized,
     and §2.14.1 evaluated there; ``shading.py``).  glShadeModel's FLAT/SMOOTH still applies
     (under FLAT and "phong" the material is the provoking vertex's).
+
+    Errors: a call that errs changes nothing and records its GL error, which glGetError
+    returns (the first since the last glGetError sticks, §2.5); ``last_error_message`` says
+    what that error was about (the entry point, the parameter, the value), None while no
+    error was recorded since glGetError last returned GL_NO_ERROR.  raise_errors=True (also
+    settable later as the attribute) is PyOpenGL's habit instead: the call raises
+    ``glfixed_ref.GLError`` (``code``, also ``err`` as PyOpenGL names it; its message names the
+    entry point and the error) the moment it errs, recording nothing.  Arguments GL's C API
+    could not be given (a float for an enum, a string for a float) raise TypeError either way
+    (``arguments.py``).
     """
 
     if TYPE_CHECKING:
@@ -246,15 +265,19 @@ class Context:
         def glColor4ui(self, r: int, g: int, b: int, a: int, /) -> None: ...
         def glColor4uiv(self, v: Sequence[int], /) -> None: ...
 
-    def __init__(self, width: int = 64, height: int = 64, precision: str = "float64",
+    def __init__(self, width: int = 64, height: int = 64, precision: str | type | Tier = "float64",
                  rasterizer: str | Rasterizer = "llvmpipe", max_modelview_depth: int = 32,
                  max_projection_depth: int = 32, max_texture_depth: int = 10,
-                 record_terms: bool = False) -> None:
-        if precision not in ("float64", "float32", "fast"):
-            raise ValueError(f"Context(precision={precision!r}): expected 'float64', 'float32' or 'fast'")
+                 record_terms: bool = False, raise_errors: bool = False) -> None:
+        try:
+            tier = tier_of(precision)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"Context(precision={precision!r}): {error}") from None
         self.width, self.height = int(width), int(height)
-        self.precision = precision
+        self.precision = tier.name
+        self.raise_errors = raise_errors
         self.error = enums.GL_NO_ERROR
+        self.last_error_message: str | None = None
         self.lights = [Light.default(i) for i in range(GL_MAX_LIGHTS)]
         self.materials = [Material(), Material()]          # front, back
         self.light_model = LightModel()
@@ -303,16 +326,24 @@ class Context:
     # -- errors ------------------------------------------------------------------------------
 
     def _record(self, error: GLError) -> None:
-        if self.error == enums.GL_NO_ERROR:
+        if self.error == enums.GL_NO_ERROR:       # the first error sticks, and its message (§2.5)
             self.error = error.code
-        self.last_error_message = str(error)
+            self.last_error_message = str(error)
 
     def glGetError(self) -> int:
-        """The pending error, then GL_NO_ERROR (§2.5); GL_INVALID_OPERATION inside glBegin/glEnd."""
+        """The pending error, then GL_NO_ERROR (§2.5); GL_INVALID_OPERATION inside glBegin/glEnd.
+
+        ``last_error_message`` keeps describing the error returned until another call errs; once
+        glGetError returns GL_NO_ERROR it is None."""
         if self._batch is not None:
-            self._record(invalid_operation("glGetError", "not allowed between glBegin and glEnd"))
+            error = invalid_operation("glGetError", "not allowed between glBegin and glEnd")
+            if self.raise_errors:
+                raise error
+            self._record(error)
             return enums.GL_NO_ERROR
         code, self.error = self.error, enums.GL_NO_ERROR
+        if code == enums.GL_NO_ERROR:
+            self.last_error_message = None
         return code
 
     # -- enable ------------------------------------------------------------------------------
@@ -712,17 +743,17 @@ class Context:
         self.arrays[array] = ClientArray(size, int(gl_type), stride // dtype.itemsize or size, held)
 
     @_entry()
-    def glVertexPointer(self, size: int, type: int, stride: int, pointer: Any) -> None:
+    def glVertexPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glVertexPointer", enums.GL_VERTEX_ARRAY, int(size), type, int(stride), pointer,
                       (2, 3, 4), (enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
-    def glNormalPointer(self, type: int, stride: int, pointer: Any) -> None:
+    def glNormalPointer(self, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glNormalPointer", enums.GL_NORMAL_ARRAY, 3, type, int(stride), pointer, (3,),
                       (enums.GL_BYTE, enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
-    def glColorPointer(self, size: int, type: int, stride: int, pointer: Any) -> None:
+    def glColorPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glColorPointer", enums.GL_COLOR_ARRAY, int(size), type, int(stride), pointer,
                       (3, 4), tuple(ARRAY_TYPES))
 
@@ -829,7 +860,7 @@ class Context:
         self._draw("glDrawArrays", mode, np.arange(int(first), int(first) + int(count)))
 
     @_entry()
-    def glDrawElements(self, mode: int, count: int, type: int, indices: Any) -> None:
+    def glDrawElements(self, mode: int, count: int, type: int, indices: Sequence[int]) -> None:
         if count < 0:
             raise invalid_value("glDrawElements", f"count {count} < 0")
         if int(type) not in INDEX_TYPES:
@@ -1006,15 +1037,16 @@ def _normalized(row: np.ndarray, gl_type: int) -> np.ndarray:
 def _parameters(values: Any, count: int, gl_type: int, function: str) -> np.ndarray:
     """The first ``count`` of ``values`` as parameters of ``gl_type`` hold them: (count,) float64.
 
-    GL_FLOAT rounds to float32 and GL_DOUBLE keeps them; an integer type takes integers in its
-    range only (Table 2.2), anything else being a malformed call (TypeError naming the range)."""
+    GL_FLOAT rounds to float32 and GL_DOUBLE keeps them; an integer type (its values integers,
+    as the entry point's annotations ask, ``arguments.py``) takes those in its range only
+    (Table 2.2), anything else being a malformed call (TypeError naming the range)."""
     v = _floats(values, count, function)
     if gl_type == enums.GL_FLOAT:
         return _f32(v)
     if gl_type == enums.GL_DOUBLE:
         return v
     info = np.iinfo(ARRAY_TYPES[gl_type])
-    if not np.all((v == np.floor(v)) & (v >= info.min) & (v <= info.max)):
+    if not np.all((v >= info.min) & (v <= info.max)):
         raise TypeError(f"{function}: expected integers in [{info.min}, {info.max}], got {v.tolist()}")
     return v
 

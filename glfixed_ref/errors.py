@@ -11,13 +11,19 @@ from . import enums
 
 class GLError(Exception):
     """A GL error: ``code`` is GL_INVALID_ENUM, GL_INVALID_VALUE, GL_INVALID_OPERATION, ...
+    (``err`` too, PyOpenGL's name for it).
 
-    ``str()`` names the entry point and what was wrong, like Mesa's ``_mesa_error`` messages.
+    ``str()`` names the error, the entry point and what was wrong, like Mesa's ``_mesa_error``
+    messages: "GL_INVALID_ENUM in glLightf(pname = GL_AMBIENT)".
     """
 
     def __init__(self, code: int, message: str) -> None:
-        super().__init__(message)
+        super().__init__(f"{enum_name(code)} in {message}")
         self.code = code
+
+    @property
+    def err(self) -> int:
+        return self.code
 
 
 def invalid_enum(function: str, what: str, value: int) -> GLError:

@@ -175,7 +175,7 @@ def test_every_form_is_allowed_between_begin_and_end(name: str) -> None:
 @pytest.mark.parametrize("call, words", [
     (("glColor3b", 128, 0, 0), "glColor3b: expected integers in [-128, 127]"),
     (("glColor4usv", [0, 0, 0, -1]), "glColor4usv: expected integers in [0, 65535]"),
-    (("glVertex2i", 0.5, 0), "glVertex2i: expected integers in"),
+    (("glVertex2i", 0.5, 0), "glVertex2i: x takes a 32-bit integer GL type, got 0.5"),
     (("glNormal3s", 0, 0), "glNormal3s(x, y, z): expected 3 arguments, got 2"),
     (("glColor3ubv", [1, 2]), "glColor3ubv: expected 3 values, got 2"),
 ])

@@ -97,7 +97,7 @@ BAD: list[tuple[str, str, str | None, int | None, str]] = [
     ("float-to-integer-parameter", with_call("setup", 1, ["glLighti", "GL_LIGHT0", "GL_SPOT_EXPONENT", 2.5]), "setup", 1,
      "param takes a 32-bit integer GL type, got 2.5"),
     ("float-in-integer-vector", with_call("setup", 1, ["glMaterialiv", "GL_FRONT", "GL_DIFFUSE", [1.5, 0, 0, 1]]), "setup", 1,
-     "params takes a 32-bit integer GL type, got [1.5, 0, 0, 1]"),
+     "params takes values of a 32-bit integer GL type, got [1.5, 0, 0, 1]"),
     ("integer-beyond-32-bits", with_call("setup", 0, ["glEnable", 2**40]), "setup", 0, "cap takes a 32-bit integer GL type"),
     ("float-count-of-a-draw", with_call("draw", 0, ["glDrawArrays", "GL_TRIANGLES", 0, 3.5]), "draw", 0,
      "count takes a 32-bit integer GL type, got 3.5"),

@@ -1,0 +1,105 @@
+"""The model as a library next to PyOpenGL: arguments GL's C API could not be given are refused
+as ctypes refuses them (a TypeError naming the function, the parameter and what it takes),
+errors are reported as GL reports them or, on request, raised as PyOpenGL raises them.
+
+Expected values: what ctypes and PyOpenGL 4.0.0 on OSMesa accept and refuse (measured: a float
+for GLint or GLenum, a string for GLfloat are "ArgumentError: wrong type"; an int or a bool for
+GLfloat is taken), and §2.5 for the errors.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import pytest
+
+import glfixed_ref as gl
+from glfixed_ref import Context, GLError
+
+# -- arguments ------------------------------------------------------------------------------------
+
+REFUSED = [
+    (("glLighti", gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, 2.5), "glLighti: param takes a 32-bit integer GL type, got 2.5"),
+    (("glLightiv", gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, [33.7]), "glLightiv: params takes values of a 32-bit integer GL type"),
+    (("glMateriali", gl.GL_FRONT, gl.GL_SHININESS, 2.5), "glMateriali: param takes a 32-bit integer GL type"),
+    (("glMaterialiv", gl.GL_FRONT, gl.GL_DIFFUSE, np.array([0.5, 0, 0, 1])), "glMaterialiv: params takes values"),
+    (("glLightf", gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, "45"), "glLightf: param takes a real number (GLfloat, GLdouble), got '45' (str)"),
+    (("glLightfv", gl.GL_LIGHT0, gl.GL_POSITION, ("1", "1", "1", "1")), "glLightfv: params takes real numbers"),
+    (("glLightfv", gl.GL_LIGHT0, gl.GL_POSITION, "abcd"), "glLightfv: params takes real numbers"),
+    (("glEnable", gl.GL_LIGHTING + 0.7), "glEnable: cap takes a 32-bit integer GL type, got 2896.7 (float)"),
+    (("glEnable", 2**40), "glEnable: cap takes a 32-bit integer GL type"),
+    (("glLightfv", gl.GL_LIGHT0, 1.5, (1, 1, 1, 1)), "glLightfv: pname takes a 32-bit integer GL type, got 1.5"),
+    (("glLightfv", "GL_LIGHT0", gl.GL_POSITION, (1, 1, 1, 1)),
+     "glLightfv: light takes a 32-bit integer GL type, got 'GL_LIGHT0' (str): pass an int in [-2**31, 2**32 - 1] "
+     "such as glfixed_ref.GL_LIGHT0"),
+    (("glVertexPointer", 3, gl.GL_FLOAT, 0, "abc"), "glVertexPointer: pointer takes real numbers"),
+    (("glDrawElements", gl.GL_POINTS, 1, gl.GL_UNSIGNED_BYTE, [0.5]), "glDrawElements: indices takes values"),
+    (("glViewport", 0, 0, 1.5, 16), "glViewport: width takes a 32-bit integer GL type"),
+    (("glDepthMask", 1.0), "glDepthMask: flag takes a 32-bit integer GL type"),
+    (("glColor3f", "1", 0, 0), "glColor3f: r takes a real number"),
+    (("glColor3ub", 300, 0, 0), "glColor3ub: expected integers in [0, 255]"),     # the range of GLubyte
+]
+
+
+@pytest.mark.parametrize("call, words", REFUSED, ids=[f"{c[0]}-{i}" for i, (c, _) in enumerate(REFUSED)])
+def test_what_the_c_api_could_not_be_given_is_a_type_error_that_changes_nothing(call: tuple, words: str) -> None:
+    ctx = Context(4, 4)
+    before = (ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF), ctx.glGetMaterialfv(gl.GL_FRONT, gl.GL_SHININESS),
+              ctx.glIsEnabled(gl.GL_LIGHTING))
+    with pytest.raises(TypeError) as raised:
+        getattr(ctx, call[0])(*call[1:])
+    assert words in str(raised.value)
+    assert (ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF), ctx.glGetMaterialfv(gl.GL_FRONT, gl.GL_SHININESS),
+            ctx.glIsEnabled(gl.GL_LIGHTING)) == before
+    assert ctx.glGetError() == gl.GL_NO_ERROR       # a malformed call is no GL error
+
+
+@pytest.mark.parametrize("value", [45, 45.0, np.float32(45), np.int64(45), Fraction(45)])
+def test_a_float_parameter_takes_what_ctypes_takes_for_glfloat(value: Any) -> None:
+    ctx = Context(4, 4)
+    ctx.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, value)
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF) == pytest.approx(45.0)
+
+
+def test_integer_parameters_take_ints_bools_and_numpy_integers() -> None:
+    ctx = Context(4, 4)
+    ctx.glEnable(np.int32(gl.GL_LIGHTING))
+    ctx.glLightModeli(gl.GL_LIGHT_MODEL_TWO_SIDE, True)          # GL_TRUE as Python writes it
+    ctx.glLightiv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, np.array([30], np.int32))
+    ctx.glMaterialfv(gl.GL_FRONT, gl.GL_DIFFUSE, np.array([1, 0, 0, 1], np.int64))   # integers are reals
+    ctx.glLoadMatrixf(np.eye(4))
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    assert ctx.glIsEnabled(gl.GL_LIGHTING) and ctx.glGetBooleanv(gl.GL_LIGHT_MODEL_TWO_SIDE)
+    assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF) == pytest.approx(30.0)
+
+
+# -- errors ---------------------------------------------------------------------------------------
+
+def test_last_error_message_describes_the_error_gl_get_error_returns() -> None:
+    ctx = Context(4, 4)
+    assert ctx.last_error_message is None
+    ctx.glLightf(gl.GL_LIGHT0, 0x1234, 1.0)                       # the first error sticks (§2.5)
+    ctx.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, 91.0)
+    assert ctx.last_error_message == "GL_INVALID_ENUM in glLightf(pname = 0x1234)"
+    assert ctx.glGetError() == gl.GL_INVALID_ENUM
+    assert ctx.last_error_message == "GL_INVALID_ENUM in glLightf(pname = 0x1234)"   # explains what it returned
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    assert ctx.last_error_message is None
+
+
+def test_raise_errors_raises_the_moment_a_call_errs_and_changes_nothing() -> None:
+    ctx = Context(4, 4, raise_errors=True)
+    with pytest.raises(GLError) as raised:
+        ctx.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, 91.0)
+    assert raised.value.code == raised.value.err == gl.GL_INVALID_VALUE
+    assert str(raised.value).startswith("GL_INVALID_VALUE in glLightf(")
+    assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF) == pytest.approx(180.0)
+    assert ctx.glGetError() == gl.GL_NO_ERROR         # raised, not left pending, as PyOpenGL's check reads it
+    ctx.glBegin(gl.GL_TRIANGLES)
+    with pytest.raises(GLError, match="GL_INVALID_OPERATION in glEnable: not allowed between glBegin and glEnd"):
+        ctx.glEnable(gl.GL_LIGHTING)
+    ctx.glEnd()
+    assert not ctx.glIsEnabled(gl.GL_LIGHTING)
