@@ -29,7 +29,7 @@ from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLO
                     LIGHT_SCALARS, MATERIAL_COLORS, MATERIAL_FACES, MATERIAL_SIZES, QUERY_FACES,
                     ColorMaterial, Light, LightModel, Material, check_light, integer_to_float)
 from .assembly import PRIMITIVE_MODES
-from .queries import QueryTable
+from .queries import QueryTable, Returned, returned
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -43,11 +43,14 @@ ARRAY_TYPES = {enums.GL_BYTE: np.int8, enums.GL_UNSIGNED_BYTE: np.uint8, enums.G
 INDEX_TYPES = (enums.GL_UNSIGNED_BYTE, enums.GL_UNSIGNED_SHORT, enums.GL_UNSIGNED_INT)
 
 
-def _entry(inside_begin: bool = False) -> Callable[[F], F]:
+def _entry(inside_begin: bool = False, failed: Callable[..., Any] | None = None) -> Callable[[F], F]:
     """Wrap a GL entry point: its arguments checked against its annotations (``arguments.py``:
     a TypeError for what GL's C API could not be given), GL_INVALID_OPERATION between
     glBegin/glEnd unless ``inside_begin``, and a raised GLError recorded (the first one sticks)
-    or, under ``Context.raise_errors``, raised, with no state changed either way."""
+    or, under ``Context.raise_errors``, raised, with no state changed either way.
+
+    failed(ctx, *args): what a call that errs returns where GL returns a value (GL_FALSE from
+    glIsEnabled, 0 from glRenderMode, the zeros a query's memory was given); None otherwise."""
 
     def wrap(function: F) -> F:
         kinds = arguments.kinds_of(function)
@@ -63,7 +66,7 @@ def _entry(inside_begin: bool = False) -> Callable[[F], F]:
                 if self.raise_errors:
                     raise
                 self._record(error)
-                return None
+                return None if failed is None else failed(self, *args)
         return entry  # type: ignore[return-value]
     return wrap
 
@@ -367,14 +370,15 @@ class Context:
     def glDisable(self, cap: int) -> None:
         self._set_cap("glDisable", cap, False)
 
-    @_entry()
-    def glIsEnabled(self, cap: int) -> bool:
+    @_entry(failed=lambda ctx, cap: enums.GL_FALSE)
+    def glIsEnabled(self, cap: int) -> int:
+        """GL_TRUE or GL_FALSE, an int as PyOpenGL returns it (GL_FALSE where the call errs)."""
         cap = int(cap)
         if cap in CLIENT_ARRAYS:
-            return cap in self.client_enabled
+            return int(cap in self.client_enabled)
         if cap not in CAPS:
             raise invalid_enum("glIsEnabled", "cap", cap)
-        return cap in self.enabled
+        return int(cap in self.enabled)
 
     def is_on(self, cap: int) -> bool:
         return cap in self.enabled
@@ -428,14 +432,17 @@ class Context:
             raise invalid_enum(function, "pname", pname)
         return self.lights[index].get(int(pname))
 
-    @_entry()
-    def glGetLightfv(self, light: int, pname: int) -> np.ndarray:
-        return self._get_light("glGetLightfv", light, pname).astype(np.float32)
+    @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.float32))
+    def glGetLightfv(self, light: int, pname: int) -> Returned:
+        """The light's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,), or a numpy scalar
+        for one value (GL_SPOT_CUTOFF); positions and directions in eye coordinates."""
+        return returned(self._get_light("glGetLightfv", light, pname), np.float32)
 
-    @_entry()
-    def glGetLightiv(self, light: int, pname: int) -> np.ndarray:
+    @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.int32))
+    def glGetLightiv(self, light: int, pname: int) -> Returned:
+        """As glGetLightfv, int32, colours mapped linearly (§6.1.2)."""
         value = self._get_light("glGetLightiv", light, pname)
-        return self.queries.to_int(value, color=int(pname) in LIGHT_COLORS)
+        return returned(self.queries.to_int(value, color=int(pname) in LIGHT_COLORS), np.int32)
 
     # -- materials (§2.14.2) ------------------------------------------------------------------
 
@@ -479,14 +486,17 @@ class Context:
             raise invalid_enum(function, "pname", pname)
         return self.materials[QUERY_FACES.index(int(face))].get(function, int(pname))
 
-    @_entry()
-    def glGetMaterialfv(self, face: int, pname: int) -> np.ndarray:
-        return self._get_material("glGetMaterialfv", face, pname).astype(np.float32)
+    @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.float32))
+    def glGetMaterialfv(self, face: int, pname: int) -> Returned:
+        """The material's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,) (GL_COLOR_INDEXES),
+        or a numpy scalar for one value (GL_SHININESS)."""
+        return returned(self._get_material("glGetMaterialfv", face, pname), np.float32)
 
-    @_entry()
-    def glGetMaterialiv(self, face: int, pname: int) -> np.ndarray:
+    @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.int32))
+    def glGetMaterialiv(self, face: int, pname: int) -> Returned:
+        """As glGetMaterialfv, int32, colours mapped linearly (§6.1.2)."""
         value = self._get_material("glGetMaterialiv", face, pname)
-        return self.queries.to_int(value, color=int(pname) in MATERIAL_COLORS)
+        return returned(self.queries.to_int(value, color=int(pname) in MATERIAL_COLORS), np.int32)
 
     # -- light model (§2.14.2) ----------------------------------------------------------------
 
@@ -882,7 +892,7 @@ class Context:
         self.feedback = FeedbackBuffer(int(size), int(type))
         return self.feedback.values
 
-    @_entry()
+    @_entry(failed=lambda ctx, mode: 0)
     def glRenderMode(self, mode: int) -> int:
         """Switch GL_RENDER / GL_FEEDBACK; leaving feedback returns the values written, or -1."""
         mode = int(mode)
@@ -1006,21 +1016,28 @@ class Context:
 
     # -- state queries (§6.1) -----------------------------------------------------------------
 
-    @_entry()
-    def glGetFloatv(self, pname: int) -> np.ndarray:
-        return self.queries.get("glGetFloatv", int(pname)).astype(np.float32)
+    # Each returns what PyOpenGL returns (``queries.returned``): a numpy scalar for one value,
+    # (4, 4) for a matrix, (n,) otherwise; zeros of that form where the call errs.
 
-    @_entry()
-    def glGetDoublev(self, pname: int) -> np.ndarray:
-        return self.queries.get("glGetDoublev", int(pname))
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float32))
+    def glGetFloatv(self, pname: int) -> Returned:
+        """``pname``'s value, float32."""
+        return returned(self.queries.get("glGetFloatv", int(pname)), np.float32)
 
-    @_entry()
-    def glGetIntegerv(self, pname: int) -> np.ndarray:
-        return self.queries.get_integer(int(pname))
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float64))
+    def glGetDoublev(self, pname: int) -> Returned:
+        """``pname``'s value, float64."""
+        return returned(self.queries.get("glGetDoublev", int(pname)), np.float64)
 
-    @_entry()
-    def glGetBooleanv(self, pname: int) -> np.ndarray:
-        return (self.queries.get("glGetBooleanv", int(pname)) != 0).astype(np.uint8)
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.int32))
+    def glGetIntegerv(self, pname: int) -> Returned:
+        """``pname``'s value, int32: colours, normals and depths mapped linearly (§6.1.2)."""
+        return returned(self.queries.get_integer(int(pname)), np.int32)
+
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.uint8))
+    def glGetBooleanv(self, pname: int) -> Returned:
+        """``pname``'s value, uint8 GL_TRUE or GL_FALSE (non-zero is GL_TRUE, §6.1.2)."""
+        return returned(self.queries.get("glGetBooleanv", int(pname)) != 0, np.uint8)
 
 
 def _normalized(row: np.ndarray, gl_type: int) -> np.ndarray:

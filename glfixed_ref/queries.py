@@ -8,7 +8,7 @@ to the nearest integer.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Callable, Union
 
 import numpy as np
 
@@ -26,6 +26,20 @@ if TYPE_CHECKING:
 LINEAR_QUERIES = {enums.GL_CURRENT_COLOR, enums.GL_CURRENT_NORMAL, enums.GL_LIGHT_MODEL_AMBIENT,
                   enums.GL_COLOR_CLEAR_VALUE, enums.GL_DEPTH_RANGE, enums.GL_DEPTH_CLEAR_VALUE,
                   enums.GL_ALPHA_TEST_REF}
+
+
+#: What a query returns: an array, or a numpy scalar for one value.
+Returned = Union[np.ndarray, np.generic]
+
+
+def returned(values: np.ndarray, dtype: type) -> Returned:
+    """A query's values, (n,) in GL's order, as PyOpenGL 3.1 and 4.0 return them: ``dtype``, a
+    numpy scalar where n is 1 (GL_POINT_SIZE), (4, 4) for a matrix (16 values: each row one of
+    GL's columns, as the memory holds them) and (n,) otherwise."""
+    values = np.asarray(values).astype(dtype)
+    if values.size == 1:
+        return values.reshape(-1)[0]
+    return values.reshape(4, 4) if values.size == 16 else values.reshape(-1)
 
 
 class QueryTable:
@@ -96,6 +110,12 @@ class QueryTable:
             raise invalid_enum(function, "pname", pname)
         return np.asarray(self.table[pname](), dtype=np.float64).reshape(-1)
 
+    def zeros(self, pname: int, dtype: type) -> Returned:
+        """What a query of ``pname`` that errs returns: zeros in the form of its value (GL writes
+        nothing, §2.5, into memory PyOpenGL gave zeros), one where the model does not know it."""
+        size = np.size(self.table[pname]()) if pname in self.table else 1
+        return returned(np.zeros(size), dtype)
+
     def get_integer(self, pname: int) -> np.ndarray:
         return self.to_int(self.get("glGetIntegerv", pname), color=pname in LINEAR_QUERIES)
 
@@ -103,8 +123,11 @@ class QueryTable:
     def to_int(values: np.ndarray, color: bool) -> np.ndarray:
         """§6.1.2: colours, normals and depths map linearly, 1.0 to 2^31 - 1 and -1.0 to -2^31,
         i = ((2^32 - 1) c - 1) / 2 rounded to nearest; everything else rounds to nearest.
-        (Mesa truncates c (2^31 - 1): at most one integer off, within a query's tolerance.)"""
+        (Mesa truncates c (2^31 - 1): at most one integer off, within a query's tolerance.)
+        A value no GLint holds is clamped to the GLint range (C leaves that conversion undefined).
+        Returns int32, of the shape of ``values``."""
         v = np.asarray(values, dtype=np.float64)
         if color:
             v = ((2.0**32 - 1.0) * np.clip(v, -1.0, 1.0) - 1.0) / 2.0
-        return np.round(v).astype(np.int64)
+        with np.errstate(invalid="ignore"):       # NaN: undefined too; numpy gives the smallest GLint
+            return np.clip(np.round(v), -2.0**31, 2.0**31 - 1).astype(np.int32)

@@ -46,14 +46,14 @@ def change_everything(ctx: Context) -> None:
 def test_the_stack_starts_empty_and_holds_sixteen() -> None:
     """GL_ATTRIB_STACK_DEPTH starts at 0; GL_MAX_ATTRIB_STACK_DEPTH is at least 16 (§6.2)."""
     ctx = Context()
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [0]
-    assert ctx.glGetIntegerv(gl.GL_MAX_ATTRIB_STACK_DEPTH).tolist() == [16]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 0
+    assert ctx.glGetIntegerv(gl.GL_MAX_ATTRIB_STACK_DEPTH) == 16
 
 
 def test_the_lighting_group_comes_back_and_nothing_else() -> None:
     ctx = lit_context()
     ctx.glPushAttrib(gl.GL_LIGHTING_BIT)
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [1]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 1
     change_everything(ctx)
     ctx.glPopAttrib()
     assert ctx.glGetError() == gl.GL_NO_ERROR
@@ -64,15 +64,15 @@ def test_the_lighting_group_comes_back_and_nothing_else() -> None:
     assert ctx.glIsEnabled(gl.GL_LIGHT0) and not ctx.glIsEnabled(gl.GL_LIGHT1)
     assert ctx.glGetMaterialfv(gl.GL_FRONT, gl.GL_DIFFUSE) == approx([0.7, 0.6, 0.3, 1.0])
     assert ctx.glGetMaterialfv(gl.GL_BACK, gl.GL_SHININESS) == approx([0.0])
-    assert ctx.glGetBooleanv(gl.GL_LIGHT_MODEL_TWO_SIDE).tolist() == [0]
-    assert ctx.glGetIntegerv(gl.GL_SHADE_MODEL).tolist() == [gl.GL_SMOOTH]
+    assert ctx.glGetBooleanv(gl.GL_LIGHT_MODEL_TWO_SIDE) == 0
+    assert ctx.glGetIntegerv(gl.GL_SHADE_MODEL) == gl.GL_SMOOTH
     # Outside the group, the changes stay.
     assert ctx.glGetFloatv(gl.GL_CURRENT_COLOR) == approx([0.3, 0.8, 0.4, 1.0])
     assert ctx.glIsEnabled(gl.GL_NORMALIZE)
-    assert ctx.glGetIntegerv(gl.GL_FRONT_FACE).tolist() == [gl.GL_CW]
+    assert ctx.glGetIntegerv(gl.GL_FRONT_FACE) == gl.GL_CW
     assert ctx.glGetIntegerv(gl.GL_VIEWPORT).tolist() == [1, 2, 5, 4]
     assert ctx.glGetFloatv(gl.GL_COLOR_CLEAR_VALUE) == approx([0.5, 0.25, 0.125, 1.0])
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [0]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 0
 
 
 def test_the_enable_group_restores_enables_not_parameters() -> None:
@@ -84,7 +84,7 @@ def test_the_enable_group_restores_enables_not_parameters() -> None:
     assert ctx.glIsEnabled(gl.GL_LIGHTING) and ctx.glIsEnabled(gl.GL_LIGHT0)
     assert not ctx.glIsEnabled(gl.GL_LIGHT1) and not ctx.glIsEnabled(gl.GL_NORMALIZE)
     assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE) == approx([0.1, 0.9, 0.2, 1.0])
-    assert ctx.glGetIntegerv(gl.GL_SHADE_MODEL).tolist() == [gl.GL_FLAT]
+    assert ctx.glGetIntegerv(gl.GL_SHADE_MODEL) == gl.GL_FLAT
 
 
 @pytest.mark.parametrize("mask, restored, kept", [
@@ -118,7 +118,7 @@ def test_pushes_nest_and_each_pop_restores_its_own() -> None:
     ctx.glPushAttrib(gl.GL_ENABLE_BIT)
     ctx.glDisable(gl.GL_LIGHT0)
     ctx.glLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE, [0.9, 0.2, 0.2, 1.0])
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [2]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 2
     ctx.glPopAttrib()
     assert ctx.glIsEnabled(gl.GL_LIGHT0)
     assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE) == approx([0.9, 0.2, 0.2, 1.0])
@@ -144,7 +144,7 @@ def test_a_push_on_a_full_stack_is_stack_overflow_and_saves_nothing() -> None:
     ctx.glPushAttrib(gl.GL_LIGHTING_BIT)
     assert ctx.glGetError() == gl.GL_STACK_OVERFLOW
     assert_same_state(before, snapshot(ctx))
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [16]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 16
     ctx.glLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE, [0.9, 0.1, 0.9, 1.0])
     ctx.glPopAttrib()       # the sixteenth push's values: those before the diffuse above
     assert ctx.glGetLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE) == approx([0.9, 0.7, 0.5, 1.0])
@@ -159,7 +159,7 @@ def test_push_and_pop_between_begin_and_end_are_invalid_operation() -> None:
     ctx.glPushAttrib(gl.GL_ENABLE_BIT)
     ctx.glEnd()
     assert ctx.glGetError() == gl.GL_INVALID_OPERATION
-    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH).tolist() == [1]
+    assert ctx.glGetIntegerv(gl.GL_ATTRIB_STACK_DEPTH) == 1
 
 
 def test_the_saved_state_is_a_copy() -> None:

@@ -18,13 +18,13 @@ def test_defaults() -> None:
     ctx = Context(12, 7)
     assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [0, 0, 12, 7]
     assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 1, 1, 1]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_ONE]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST).tolist() == [gl.GL_ZERO]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_ALWAYS]
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.0]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_COPY]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [0.0]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS).tolist() == [0.0]
+    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_ONE
+    assert ctx.glGetIntegerv(gl.GL_BLEND_DST) == gl.GL_ZERO
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_ALWAYS
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.0
+    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_COPY
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 0.0
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS) == 0.0
 
 
 def test_setters_store_what_the_queries_return() -> None:
@@ -38,23 +38,23 @@ def test_setters_store_what_the_queries_return() -> None:
     assert ctx.glGetError() == gl.GL_NO_ERROR
     assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [1, 2, 3, 4]
     assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 0, 1, 0]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_SRC_ALPHA_SATURATE]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST).tolist() == [gl.GL_ONE_MINUS_CONSTANT_ALPHA]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_GEQUAL]
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.25]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_XOR]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [1.5]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS).tolist() == [-2.0]
+    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_SRC_ALPHA_SATURATE
+    assert ctx.glGetIntegerv(gl.GL_BLEND_DST) == gl.GL_ONE_MINUS_CONSTANT_ALPHA
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_GEQUAL
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.25
+    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_XOR
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 1.5
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS) == -2.0
 
 
 def test_the_alpha_reference_is_clamped() -> None:
     """§4.1.4: ref is clamped to [0, 1]; as an integer it maps linearly (§6.1.2), 1.0 to 2^31 - 1."""
     ctx = Context()
     ctx.glAlphaFunc(gl.GL_LESS, 1.5)
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [1.0]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_REF).tolist() == [2**31 - 1]
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 1.0
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_REF) == 2**31 - 1
     ctx.glAlphaFunc(gl.GL_LESS, -3.0)
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.0]
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.0
 
 
 @pytest.mark.parametrize("call, code", [
@@ -117,18 +117,18 @@ def test_the_colour_buffer_and_scissor_groups_save_this_state() -> None:
     ctx.glPolygonOffset(2.0, 3.0)
     ctx.glPopAttrib()
     assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 1, 1, 1]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_ONE]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_ALWAYS]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_COPY]
+    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_ONE
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_ALWAYS
+    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_COPY
     assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [0, 0, 8, 8]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [0.0]
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 0.0
 
 
 def test_an_enable_the_model_does_not_apply_still_answers_its_queries() -> None:
     """glIsEnabled and glGet* read an enable the rasterizer ignores as GL does (initially off)."""
     ctx = Context()
-    assert ctx.glGetBooleanv(gl.GL_FOG).tolist() == [0]
+    assert ctx.glGetBooleanv(gl.GL_FOG) == 0
     ctx.glEnable(gl.GL_FOG)
-    assert ctx.glGetBooleanv(gl.GL_FOG).tolist() == [1] and ctx.glIsEnabled(gl.GL_FOG)
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_TEST).tolist() == [0]
+    assert ctx.glGetBooleanv(gl.GL_FOG) == 1 and ctx.glIsEnabled(gl.GL_FOG)
+    assert ctx.glGetIntegerv(gl.GL_SCISSOR_TEST) == 0
     assert ctx.glGetError() == gl.GL_NO_ERROR

@@ -9,7 +9,12 @@ GLfloat is taken), and §2.5 for the errors.
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
 from fractions import Fraction
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -17,6 +22,9 @@ import pytest
 
 import glfixed_ref as gl
 from glfixed_ref import Context, GLError
+from glfixed_ref.state import LIGHT_SIZES, MATERIAL_SIZES
+
+ROOT = Path(__file__).resolve().parent.parent
 
 # -- arguments ------------------------------------------------------------------------------------
 
@@ -103,3 +111,68 @@ def test_raise_errors_raises_the_moment_a_call_errs_and_changes_nothing() -> Non
         ctx.glEnable(gl.GL_LIGHTING)
     ctx.glEnd()
     assert not ctx.glIsEnabled(gl.GL_LIGHTING)
+
+
+# -- return values: PyOpenGL's forms ----------------------------------------------------------------
+
+#: Every query form the model answers: (entry point, arguments).
+QUERY_FORMS = [
+    *((getter, (pname,)) for pname in sorted(Context().queries.table)
+      for getter in ("glGetFloatv", "glGetDoublev", "glGetIntegerv", "glGetBooleanv")),
+    *((getter, (gl.GL_LIGHT0, pname)) for pname in sorted(LIGHT_SIZES) for getter in ("glGetLightfv", "glGetLightiv")),
+    *((getter, (gl.GL_FRONT, pname)) for pname in sorted(set(MATERIAL_SIZES) - {gl.GL_AMBIENT_AND_DIFFUSE})
+      for getter in ("glGetMaterialfv", "glGetMaterialiv")),
+    ("glIsEnabled", (gl.GL_LIGHTING,)), ("glIsEnabled", (gl.GL_DITHER,)), ("glGetError", ()),
+]
+
+_PYOPENGL_FORMS = """
+import json, sys
+from conformance.backends.osmesa import OSMesaContexts
+from OpenGL import GL
+OSMesaContexts().create(4, 4)
+forms = {}
+for name, args in json.loads(sys.stdin.read()):
+    value = getattr(GL, name)(*args)
+    forms[f"{name}{tuple(args)}"] = [type(value).__name__, str(getattr(value, "dtype", "")), list(getattr(value, "shape", ()))]
+    assert GL.glGetError() == 0, name
+print(json.dumps(forms))
+"""
+
+
+def form(value: Any) -> list:
+    return [type(value).__name__, str(getattr(value, "dtype", "")), list(getattr(value, "shape", ()))]
+
+
+@pytest.mark.gl
+def test_every_query_returns_what_pyopengl_returns_on_osmesa() -> None:
+    """Measured on PyOpenGL 4.0.0, OSMesa llvmpipe: a numpy scalar for one value, (4, 4) for a
+    matrix, (n,) otherwise; float32, float64, int32, uint8 by the entry point; glIsEnabled and
+    glGetError a Python int."""
+    env = {**os.environ, "PYOPENGL_PLATFORM": "osmesa", "PYTHONPATH": str(ROOT)}
+    run = subprocess.run([sys.executable, "-c", _PYOPENGL_FORMS], input=json.dumps(QUERY_FORMS), env=env,
+                         capture_output=True, text=True, timeout=120, check=True)
+    pyopengl = json.loads(run.stdout)
+    ctx = Context(4, 4)
+    model = {f"{name}{tuple(args)}": form(getattr(ctx, name)(*args)) for name, args in QUERY_FORMS}
+    assert ctx.glGetError() == gl.GL_NO_ERROR
+    assert {k: v for k, v in model.items() if v != pyopengl[k]} == {}
+
+
+@pytest.mark.parametrize("call, expected", [
+    (("glGetFloatv", 0x1234), [["float32", "float32", []], 0.0]),
+    (("glGetIntegerv", gl.GL_VIEWPORT), [["ndarray", "int32", [4]], [0, 0, 0, 0]]),
+    (("glGetLightfv", gl.GL_LIGHT0 + 8, gl.GL_POSITION), [["ndarray", "float32", [4]], [0, 0, 0, 0]]),
+    (("glGetMaterialiv", gl.GL_FRONT_AND_BACK, gl.GL_SHININESS), [["int32", "int32", []], 0]),
+    (("glIsEnabled", 0x1234), [["int", "", []], 0]),
+])
+def test_a_query_that_errs_returns_zeros_in_its_form(call: tuple, expected: list) -> None:
+    """GL writes nothing where a query errs (§2.5): PyOpenGL (error checking off) returns the zeros
+    it gave GL; glIsEnabled returns GL_FALSE."""
+    ctx = Context(4, 4)
+    if call[0] == "glGetIntegerv":
+        ctx.glBegin(gl.GL_POINTS)            # not allowed between glBegin and glEnd
+    value = getattr(ctx, call[0])(*call[1:])
+    if call[0] == "glGetIntegerv":
+        ctx.glEnd()
+    assert ctx.glGetError() != gl.GL_NO_ERROR
+    assert [form(value), np.asarray(value).tolist()] == expected

@@ -262,7 +262,7 @@ def test_matrix(call: tuple, expected_rows: list, mode: int, query: int) -> None
     ctx.glMatrixMode(mode)
     getattr(ctx, call[0])(*call[1:])
     assert ctx.glGetError() == gl.GL_NO_ERROR
-    assert ctx.glGetDoublev(query) == pytest.approx(column_major(expected_rows), abs=1e-15)
+    assert ctx.glGetDoublev(query).T == pytest.approx(np.array(expected_rows, dtype=float), abs=1e-15)   # rows: GL's columns
 
 
 def test_matrices_multiply_on_the_right() -> None:
@@ -273,10 +273,10 @@ def test_matrices_multiply_on_the_right() -> None:
     ctx.glTranslated(0.25, 0, 0)
     ctx.glScaled(2, 2, 2)
     rows = [[2, 0, 0, 0.25], [0, 2, 0, 0], [0, 0, 2, 0], [0, 0, 0, 1]]
-    assert ctx.glGetDoublev(gl.GL_MODELVIEW_MATRIX) == pytest.approx(column_major(rows))
+    assert ctx.glGetDoublev(gl.GL_MODELVIEW_MATRIX).T == pytest.approx(np.array(rows, dtype=float))
     ctx.glLoadMatrixd(column_major(rows))
     ctx.glMultMatrixd(column_major([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]))
-    assert ctx.glGetDoublev(gl.GL_MODELVIEW_MATRIX) == pytest.approx(column_major(rows))
+    assert ctx.glGetDoublev(gl.GL_MODELVIEW_MATRIX).T == pytest.approx(np.array(rows, dtype=float))
     prims = feedback(Context(8, 8), lambda c: (c.glTranslated(0.25, 0, 0), c.glScaled(0.5, 0.5, 0.5),
                                                    immediate(gl.GL_POINTS, [(1, 1, 0)])(c)), gl.GL_2D)
     assert prims[0][1] == f32([[4 * (1 + 0.75), 4 * (1 + 0.5)]])
@@ -290,7 +290,7 @@ def test_matrices_multiply_on_the_right() -> None:
 def test_matrix_stack(mode: int, depth_query: int, max_query: int, matrix_query: int) -> None:
     ctx = Context()
     ctx.glMatrixMode(mode)
-    maximum = int(ctx.glGetIntegerv(max_query)[0])
+    maximum = int(ctx.glGetIntegerv(max_query))
     assert maximum >= (2 if mode != gl.GL_MODELVIEW else 32)     # §6 minimums: 32, 2, 2
     ctx.glPopMatrix()
     assert ctx.glGetError() == gl.GL_STACK_UNDERFLOW
@@ -301,14 +301,14 @@ def test_matrix_stack(mode: int, depth_query: int, max_query: int, matrix_query:
     top = ctx.glGetDoublev(matrix_query)
     ctx.glPushMatrix()
     assert ctx.glGetError() == gl.GL_STACK_OVERFLOW
-    assert int(ctx.glGetIntegerv(depth_query)[0]) == maximum
+    assert ctx.glGetIntegerv(depth_query) == maximum
     assert np.array_equal(ctx.glGetDoublev(matrix_query), top)
     for _ in range(maximum - 1):
         ctx.glPopMatrix()
     assert ctx.glGetError() == gl.GL_NO_ERROR
     # the push copied the translated matrix, and popping restored it
-    assert ctx.glGetDoublev(matrix_query) == pytest.approx(
-        column_major([[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]))
+    assert ctx.glGetDoublev(matrix_query).T == pytest.approx(
+        np.array([[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=float))
 
 
 # -- flat shading (§2.14.7, Table 2.12) -------------------------------------------------------

@@ -112,7 +112,7 @@ def test_default(key: tuple, expected: Any) -> None:
 
 def test_max_lights_is_at_least_eight() -> None:
     ctx = Context()
-    assert int(ctx.glGetIntegerv(gl.GL_MAX_LIGHTS)[0]) >= 8      # §2.14.1: at least 8
+    assert ctx.glGetIntegerv(gl.GL_MAX_LIGHTS) >= 8      # §2.14.1: at least 8
 
 
 # -- setters and their queries (§2.14.2) --------------------------------------------------------
@@ -250,9 +250,9 @@ def test_setter_round_trip(call: tuple, pname: int, expected: tuple) -> None:
 def test_enable_disable(cap: int) -> None:
     ctx = Context()
     ctx.glEnable(cap)
-    assert ctx.glIsEnabled(cap) and ctx.glGetBooleanv(cap)[0] == 1
+    assert ctx.glIsEnabled(cap) and ctx.glGetBooleanv(cap) == 1
     ctx.glDisable(cap)
-    assert not ctx.glIsEnabled(cap) and ctx.glGetBooleanv(cap)[0] == 0
+    assert not ctx.glIsEnabled(cap) and ctx.glGetBooleanv(cap) == 0
     assert ctx.glGetError() == gl.GL_NO_ERROR
 
 
@@ -292,7 +292,7 @@ def test_integer_query_of_other_values_rounds(getter: str, args: tuple, stored: 
     ctx = Context()
     setter = "glLightfv" if getter == "glGetLightiv" else "glMaterialfv"
     getattr(ctx, setter)(*args, stored)
-    assert list(getattr(ctx, getter)(*args)) == list(expected)
+    assert np.ravel(getattr(ctx, getter)(*args)).tolist() == list(expected)
 
 
 def test_boolean_and_float_conversions() -> None:
@@ -302,19 +302,19 @@ def test_boolean_and_float_conversions() -> None:
     ctx.glColor4f(0.0, 0.5, 0.0, -1.0)
     assert list(ctx.glGetBooleanv(gl.GL_CURRENT_COLOR)) == [0, 1, 0, 1]
     ctx.glEnable(gl.GL_LIGHTING)
-    assert list(ctx.glGetFloatv(gl.GL_LIGHTING)) == [1.0]
-    assert list(ctx.glGetIntegerv(gl.GL_LIGHT0)) == [0]
-    assert list(ctx.glGetIntegerv(gl.GL_SHADE_MODEL)) == [gl.GL_SMOOTH]
+    assert ctx.glGetFloatv(gl.GL_LIGHTING) == 1.0
+    assert ctx.glGetIntegerv(gl.GL_LIGHT0) == 0
+    assert ctx.glGetIntegerv(gl.GL_SHADE_MODEL) == gl.GL_SMOOTH
     ctx.glLightModeli(gl.GL_LIGHT_MODEL_LOCAL_VIEWER, 1)
-    assert list(ctx.glGetBooleanv(gl.GL_LIGHT_MODEL_LOCAL_VIEWER)) == [1]
+    assert ctx.glGetBooleanv(gl.GL_LIGHT_MODEL_LOCAL_VIEWER) == 1
     ctx.glTranslatef(2.4, 0.0, 0.0)
-    assert int(ctx.glGetIntegerv(gl.GL_MODELVIEW_MATRIX)[12]) == 2     # 2.4 rounds to 2
+    assert ctx.glGetIntegerv(gl.GL_MODELVIEW_MATRIX)[3, 0] == 2     # 2.4 rounds to 2 (row 3: GL's column 3)
 
 
 # -- errors (§2.5) and "an erring call changes nothing" -----------------------------------------
 
 def _fill_stack(ctx: Context) -> None:
-    depth = int(ctx.glGetIntegerv(gl.GL_MAX_MODELVIEW_STACK_DEPTH)[0])
+    depth = int(ctx.glGetIntegerv(gl.GL_MAX_MODELVIEW_STACK_DEPTH))
     for _ in range(depth - 1):
         ctx.glPushMatrix()
     assert ctx.glGetError() == gl.GL_NO_ERROR
@@ -413,7 +413,7 @@ def test_feedback_buffer_in_feedback_mode_is_invalid_operation() -> None:
     ctx.glRenderMode(gl.GL_FEEDBACK)
     ctx.glFeedbackBuffer(16, gl.GL_2D)
     assert ctx.glGetError() == gl.GL_INVALID_OPERATION
-    assert list(ctx.glGetIntegerv(gl.GL_FEEDBACK_BUFFER_TYPE)) == [gl.GL_3D]
+    assert ctx.glGetIntegerv(gl.GL_FEEDBACK_BUFFER_TYPE) == gl.GL_3D
 
 
 @pytest.mark.parametrize("first, second", [
