@@ -15,16 +15,18 @@ from glfixed_ref import Context
 def test_defaults() -> None:
     """§6.2's state tables: the scissor box is the window, every channel is written,
     blending is (ONE, ZERO), the alpha test ALWAYS against 0, the logic op COPY, no offset."""
-    ctx = Context(12, 7)
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [0, 0, 12, 7]
-    assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 1, 1, 1]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_ONE
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST) == gl.GL_ZERO
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_ALWAYS
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.0
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_COPY
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 0.0
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS) == 0.0
+    assert fragment_state(Context(12, 7)) == ([0, 0, 12, 7], [1, 1, 1, 1], gl.GL_ONE, gl.GL_ZERO, gl.GL_ALWAYS, 0.0,
+                                             gl.GL_COPY, 0.0, 0.0)
+
+
+def fragment_state(ctx: Context) -> tuple:
+    """The scissor box, colour mask, blend source and destination, alpha function and reference,
+    logic op, polygon offset factor and units, as the queries return them."""
+    return (ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist(), ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist(),
+            ctx.glGetIntegerv(gl.GL_BLEND_SRC), ctx.glGetIntegerv(gl.GL_BLEND_DST),
+            ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC), ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF),
+            ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE), ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR),
+            ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS))
 
 
 def test_setters_store_what_the_queries_return() -> None:
@@ -36,15 +38,8 @@ def test_setters_store_what_the_queries_return() -> None:
     ctx.glLogicOp(gl.GL_XOR)
     ctx.glPolygonOffset(1.5, -2.0)
     assert ctx.glGetError() == gl.GL_NO_ERROR
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [1, 2, 3, 4]
-    assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 0, 1, 0]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_SRC_ALPHA_SATURATE
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST) == gl.GL_ONE_MINUS_CONSTANT_ALPHA
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_GEQUAL
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.25
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_XOR
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 1.5
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS) == -2.0
+    assert fragment_state(ctx) == ([1, 2, 3, 4], [1, 0, 1, 0], gl.GL_SRC_ALPHA_SATURATE, gl.GL_ONE_MINUS_CONSTANT_ALPHA,
+                                   gl.GL_GEQUAL, 0.25, gl.GL_XOR, 1.5, -2.0)
 
 
 def test_the_alpha_reference_is_clamped() -> None:
