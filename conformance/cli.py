@@ -15,6 +15,7 @@ scene file is reported and left out; the command does the rest, then exits 2.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -197,7 +198,21 @@ COMMANDS = {"run": cmd_run, "list": cmd_list, "show": cmd_show, "report": cmd_re
             "compare": cmd_compare, "bench": cmd_bench}
 
 
+#: The modules of the ``conformance`` extra (pyproject.toml) and the distributions that give them.
+EXTRA_MODULES = {"OpenGL": "PyOpenGL", "PIL": "Pillow", "jinja2": "Jinja2", "matplotlib": "matplotlib", "tqdm": "tqdm"}
+
+
+def missing_extra() -> list[str]:
+    """The distributions of the ``conformance`` extra that are not installed (found, not imported)."""
+    return [name for module, name in EXTRA_MODULES.items() if importlib.util.find_spec(module) is None]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    missing = missing_extra()
+    if missing:
+        print(f"conformance: needs {', '.join(missing)}, of the package's conformance extra: "
+              "pip install 'glfixed[conformance]'", file=sys.stderr)
+        return 2
     parser = _parser()
     try:
         args = parser.parse_args(argv)

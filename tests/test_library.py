@@ -176,3 +176,53 @@ def test_a_query_that_errs_returns_zeros_in_its_form(call: tuple, expected: list
         ctx.glEnd()
     assert ctx.glGetError() != gl.GL_NO_ERROR
     assert [form(value), np.asarray(value).tolist()] == expected
+
+
+# -- the package surface ------------------------------------------------------------------------------
+
+def test_star_import_gives_the_gl_constants_as_pyopengl_does() -> None:
+    names: dict[str, Any] = {}
+    exec("from glfixed_ref import *", names)
+    assert names["GL_LIGHT0"] == 0x4000 and names["GL_SPOT_CUTOFF"] == 0x1206     # Khronos values
+    assert names["Context"] is Context and names["GLError"] is GLError
+
+
+def test_submodules_are_attributes_before_they_are_imported() -> None:
+    code = "import glfixed_ref, sys; assert 'glfixed_ref.glsl' not in sys.modules; print(glfixed_ref.glsl.emit.__name__)"
+    run = subprocess.run([sys.executable, "-c", code], env={**os.environ, "PYTHONPATH": str(ROOT)},
+                         capture_output=True, text=True, timeout=120, check=True)
+    assert run.stdout.strip() == "emit"
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        gl.nothing  # noqa: B018
+
+
+def test_version_comes_from_the_installed_package() -> None:
+    from importlib import metadata
+    try:
+        expected = metadata.version("glfixed")
+    except metadata.PackageNotFoundError:
+        expected = "0+unknown"
+    assert gl.__version__ == expected
+
+
+@pytest.mark.parametrize("precision, name", [(np.float32, "float32"), (np.float64, "float64"), ("fast", "fast"),
+                                             (np.dtype("float32"), "float32")])
+def test_precision_takes_what_tier_of_takes(precision: Any, name: str) -> None:
+    assert Context(4, 4, precision=precision).precision == name
+
+
+def test_precision_refuses_other_types() -> None:
+    with pytest.raises(ValueError, match=r"Context\(precision=<class 'numpy.int32'>\): precision dtype int32"):
+        Context(4, 4, precision=np.int32)
+
+
+def test_the_conformance_command_without_its_extra_says_what_to_install(monkeypatch: pytest.MonkeyPatch,
+                                                                          capsys: pytest.CaptureFixture) -> None:
+    import importlib.util
+
+    from conformance import cli
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "tqdm" else find_spec(name, *a))
+    assert cli.main(["list"]) == 2
+    assert capsys.readouterr().err == ("conformance: needs tqdm, of the package's conformance extra: "
+                                       "pip install 'glfixed[conformance]'\n")
