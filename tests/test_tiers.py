@@ -433,7 +433,7 @@ def test_specialized_and_full_programs_light_alike() -> None:
 def test_context_accepts_the_tiers() -> None:
     for name in ("float64", "float32", "fast"):
         assert Context(4, 4, precision=name).precision == name
-    with pytest.raises(ValueError, match="'fast'"):
+    with pytest.raises(ValueError, match=r"Context\(precision='float16'\): .*expected one of float64, float32, fast"):
         Context(4, 4, precision="float16")
 
 
