@@ -71,6 +71,9 @@ def _real(value: Any) -> bool:
 
 
 def _array(value: Any, integer: bool) -> bool:
+    if type(value) is tuple or type(value) is list:      # the common case, without numpy
+        if all(type(v) is int or (not integer and type(v) is float) for v in value):
+            return not integer or all(INTEGER_RANGE[0] <= v <= INTEGER_RANGE[1] for v in value)
     if isinstance(value, (str, bytes)):
         return False
     try:
