@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence, TypeVar
 
 import numpy as np
 
-from . import enums
+from . import arguments, enums
 from . import matrix as mx
 from .attrib import AttribStack
 from .errors import GLError, enum_name, invalid_enum, invalid_operation, invalid_value
@@ -24,11 +24,12 @@ from .feedback import FEEDBACK_TYPES, FeedbackBuffer
 from .fragment import DESTINATION_FACTORS, LOGIC_OPS, SOURCE_FACTORS
 from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, Vertices, material_rows
 from .raster import Framebuffer, Rasterizer, rasterizer_of
+from .tiers import Tier, tier_of
 from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
                     LIGHT_SCALARS, MATERIAL_COLORS, MATERIAL_FACES, MATERIAL_SIZES, QUERY_FACES,
                     ColorMaterial, Light, LightModel, Material, check_light, integer_to_float)
 from .assembly import PRIMITIVE_MODES
-from .queries import QueryTable
+from .queries import QueryTable, Returned, returned
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -42,20 +43,30 @@ ARRAY_TYPES = {enums.GL_BYTE: np.int8, enums.GL_UNSIGNED_BYTE: np.uint8, enums.G
 INDEX_TYPES = (enums.GL_UNSIGNED_BYTE, enums.GL_UNSIGNED_SHORT, enums.GL_UNSIGNED_INT)
 
 
-def _entry(inside_begin: bool = False) -> Callable[[F], F]:
-    """Wrap a GL entry point: GL_INVALID_OPERATION between glBegin/glEnd unless ``inside_begin``,
-    and a raised GLError recorded (the first one sticks) with no state changed."""
+def _entry(inside_begin: bool = False, failed: Callable[..., Any] | None = None) -> Callable[[F], F]:
+    """Wrap a GL entry point: its arguments checked against its annotations (``arguments.py``:
+    a TypeError for what GL's C API could not be given), GL_INVALID_OPERATION between
+    glBegin/glEnd unless ``inside_begin``, and a raised GLError recorded (the first one sticks)
+    or, under ``Context.raise_errors``, raised, with no state changed either way.
+
+    failed(ctx, *args): what a call that errs returns where GL returns a value (GL_FALSE from
+    glIsEnabled, 0 from glRenderMode, the zeros a query's memory was given); None otherwise."""
 
     def wrap(function: F) -> F:
+        kinds = arguments.kinds_of(function)
+
         @functools.wraps(function)
         def entry(self: "Context", *args: Any) -> Any:
+            arguments.check(function.__name__, kinds, args)
             try:
                 if self._batch is not None and not inside_begin:
                     raise invalid_operation(function.__name__, "not allowed between glBegin and glEnd")
                 return function(self, *args)
             except GLError as error:
+                if self.raise_errors:
+                    raise
                 self._record(error)
-                return None
+                return None if failed is None else failed(self, *args)
         return entry  # type: ignore[return-value]
     return wrap
 
@@ -168,7 +179,8 @@ class Context:
     """GL 1.x lighting state with the spec's defaults, a vertex pipeline and a framebuffer.
 
     width, height: the window in pixels (the default viewport).  precision: "float64" (the
-    reference), "float32" or "fast", the tier of the lighting evaluation (``tiers.py``).  rasterizer: the
+    reference), "float32" or "fast", the tier of the lighting evaluation, or what else
+    ``tiers.tier_of`` takes (numpy.float64, numpy.float32, a Tier); ``precision`` holds its name.  rasterizer: the
     implementation choices the pixel prediction follows, a name of ``raster.RASTERIZERS``
     ("llvmpipe", "softpipe") or a ``raster.Rasterizer`` (its sub-pixel snapping, its quad split).  Matrix stack depths are implementation
     dependent; the defaults are Mesa's.  record_terms: keep each light's terms of every feedback
@@ -181,6 +193,16 @@ class Context:
     material are interpolated perspective-correctly to each fragment, the normal renormalized,
     and §2.14.1 evaluated there; ``shading.py``).  glShadeModel's FLAT/SMOOTH still applies
     (under FLAT and "phong" the material is the provoking vertex's).
+
+    Errors: a call that errs changes nothing and records its GL error, which glGetError
+    returns (the first since the last glGetError sticks, §2.5); ``last_error_message`` says
+    what that error was about (the entry point, the parameter, the value), None while no
+    error was recorded since glGetError last returned GL_NO_ERROR.  raise_errors=True (also
+    settable later as the attribute) is PyOpenGL's habit instead: the call raises
+    ``glfixed_ref.GLError`` (``code``, also ``err`` as PyOpenGL names it; its message names the
+    entry point and the error) the moment it errs, recording nothing.  Arguments GL's C API
+    could not be given (a float for an enum, a string for a float) raise TypeError either way
+    (``arguments.py``).
     """
 
     if TYPE_CHECKING:
@@ -285,15 +307,19 @@ class Context:
         def glColor4ui(self, r: int, g: int, b: int, a: int, /) -> None: ...
         def glColor4uiv(self, v: Sequence[int], /) -> None: ...
 
-    def __init__(self, width: int = 64, height: int = 64, precision: str = "float64",
+    def __init__(self, width: int = 64, height: int = 64, precision: str | type | Tier = "float64",
                  rasterizer: str | Rasterizer = "llvmpipe", max_modelview_depth: int = 32,
                  max_projection_depth: int = 32, max_texture_depth: int = 10,
-                 record_terms: bool = False, bounds: bool = True) -> None:
-        if precision not in ("float64", "float32", "fast"):
-            raise ValueError(f"Context(precision={precision!r}): expected 'float64', 'float32' or 'fast'")
+                 record_terms: bool = False, bounds: bool = True, raise_errors: bool = False) -> None:
+        try:
+            tier = tier_of(precision)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"Context(precision={precision!r}): {error}") from None
         self.width, self.height = int(width), int(height)
-        self.precision = precision
+        self.precision = tier.name
+        self.raise_errors = raise_errors
         self.error = enums.GL_NO_ERROR
+        self.last_error_message: str | None = None
         self.lights = [Light.default(i) for i in range(GL_MAX_LIGHTS)]
         self.materials = [Material(), Material()]          # front, back
         self.light_model = LightModel()
@@ -348,16 +374,24 @@ class Context:
     # -- errors ------------------------------------------------------------------------------
 
     def _record(self, error: GLError) -> None:
-        if self.error == enums.GL_NO_ERROR:
+        if self.error == enums.GL_NO_ERROR:       # the first error sticks, and its message (§2.5)
             self.error = error.code
-        self.last_error_message = str(error)
+            self.last_error_message = str(error)
 
     def glGetError(self) -> int:
-        """The pending error, then GL_NO_ERROR (§2.5); GL_INVALID_OPERATION inside glBegin/glEnd."""
+        """The pending error, then GL_NO_ERROR (§2.5); GL_INVALID_OPERATION inside glBegin/glEnd.
+
+        ``last_error_message`` keeps describing the error returned until another call errs; once
+        glGetError returns GL_NO_ERROR it is None."""
         if self._batch is not None:
-            self._record(invalid_operation("glGetError", "not allowed between glBegin and glEnd"))
+            error = invalid_operation("glGetError", "not allowed between glBegin and glEnd")
+            if self.raise_errors:
+                raise error
+            self._record(error)
             return enums.GL_NO_ERROR
         code, self.error = self.error, enums.GL_NO_ERROR
+        if code == enums.GL_NO_ERROR:
+            self.last_error_message = None
         return code
 
     # -- enable ------------------------------------------------------------------------------
@@ -381,14 +415,15 @@ class Context:
     def glDisable(self, cap: int) -> None:
         self._set_cap("glDisable", cap, False)
 
-    @_entry()
-    def glIsEnabled(self, cap: int) -> bool:
+    @_entry(failed=lambda ctx, cap: enums.GL_FALSE)
+    def glIsEnabled(self, cap: int) -> int:
+        """GL_TRUE or GL_FALSE, an int as PyOpenGL returns it (GL_FALSE where the call errs)."""
         cap = int(cap)
         if cap in CLIENT_ARRAYS:
-            return cap in self.client_enabled
+            return int(cap in self.client_enabled)
         if cap not in CAPS:
             raise invalid_enum("glIsEnabled", "cap", cap)
-        return cap in self.enabled
+        return int(cap in self.enabled)
 
     def is_on(self, cap: int) -> bool:
         return cap in self.enabled
@@ -447,14 +482,17 @@ class Context:
             raise invalid_enum(function, "pname", pname)
         return self.lights[index].get(int(pname))
 
-    @_entry()
-    def glGetLightfv(self, light: int, pname: int) -> np.ndarray:
-        return self._get_light("glGetLightfv", light, pname).astype(np.float32)
+    @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.float32))
+    def glGetLightfv(self, light: int, pname: int) -> Returned:
+        """The light's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,), or a numpy scalar
+        for one value (GL_SPOT_CUTOFF); positions and directions in eye coordinates."""
+        return returned(self._get_light("glGetLightfv", light, pname), np.float32)
 
-    @_entry()
-    def glGetLightiv(self, light: int, pname: int) -> np.ndarray:
+    @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.int32))
+    def glGetLightiv(self, light: int, pname: int) -> Returned:
+        """As glGetLightfv, int32, colours mapped linearly (§6.1.2)."""
         value = self._get_light("glGetLightiv", light, pname)
-        return self.queries.to_int(value, color=int(pname) in LIGHT_COLORS)
+        return returned(self.queries.to_int(value, color=int(pname) in LIGHT_COLORS), np.int32)
 
     # -- materials (§2.14.2) ------------------------------------------------------------------
 
@@ -498,14 +536,17 @@ class Context:
             raise invalid_enum(function, "pname", pname)
         return self.materials[QUERY_FACES.index(int(face))].get(function, int(pname))
 
-    @_entry()
-    def glGetMaterialfv(self, face: int, pname: int) -> np.ndarray:
-        return self._get_material("glGetMaterialfv", face, pname).astype(np.float32)
+    @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.float32))
+    def glGetMaterialfv(self, face: int, pname: int) -> Returned:
+        """The material's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,) (GL_COLOR_INDEXES),
+        or a numpy scalar for one value (GL_SHININESS)."""
+        return returned(self._get_material("glGetMaterialfv", face, pname), np.float32)
 
-    @_entry()
-    def glGetMaterialiv(self, face: int, pname: int) -> np.ndarray:
+    @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.int32))
+    def glGetMaterialiv(self, face: int, pname: int) -> Returned:
+        """As glGetMaterialfv, int32, colours mapped linearly (§6.1.2)."""
         value = self._get_material("glGetMaterialiv", face, pname)
-        return self.queries.to_int(value, color=int(pname) in MATERIAL_COLORS)
+        return returned(self.queries.to_int(value, color=int(pname) in MATERIAL_COLORS), np.int32)
 
     # -- light model (§2.14.2) ----------------------------------------------------------------
 
@@ -767,17 +808,17 @@ class Context:
         self.arrays[array] = ClientArray(size, int(gl_type), stride // dtype.itemsize or size, held)
 
     @_entry()
-    def glVertexPointer(self, size: int, type: int, stride: int, pointer: Any) -> None:
+    def glVertexPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glVertexPointer", enums.GL_VERTEX_ARRAY, int(size), type, int(stride), pointer,
                       (2, 3, 4), (enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
-    def glNormalPointer(self, type: int, stride: int, pointer: Any) -> None:
+    def glNormalPointer(self, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glNormalPointer", enums.GL_NORMAL_ARRAY, 3, type, int(stride), pointer, (3,),
                       (enums.GL_BYTE, enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
-    def glColorPointer(self, size: int, type: int, stride: int, pointer: Any) -> None:
+    def glColorPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
         self._pointer("glColorPointer", enums.GL_COLOR_ARRAY, int(size), type, int(stride), pointer,
                       (3, 4), tuple(ARRAY_TYPES))
 
@@ -884,7 +925,7 @@ class Context:
         self._draw("glDrawArrays", mode, np.arange(int(first), int(first) + int(count)))
 
     @_entry()
-    def glDrawElements(self, mode: int, count: int, type: int, indices: Any) -> None:
+    def glDrawElements(self, mode: int, count: int, type: int, indices: Sequence[int]) -> None:
         if count < 0:
             raise invalid_value("glDrawElements", f"count {count} < 0")
         if int(type) not in INDEX_TYPES:
@@ -906,7 +947,7 @@ class Context:
         self.feedback = FeedbackBuffer(int(size), int(type))
         return self.feedback.values
 
-    @_entry()
+    @_entry(failed=lambda ctx, mode: 0)
     def glRenderMode(self, mode: int) -> int:
         """Switch GL_RENDER / GL_FEEDBACK; leaving feedback returns the values written, or -1."""
         mode = int(mode)
@@ -1042,21 +1083,28 @@ class Context:
 
     # -- state queries (§6.1) -----------------------------------------------------------------
 
-    @_entry()
-    def glGetFloatv(self, pname: int) -> np.ndarray:
-        return self.queries.get("glGetFloatv", int(pname)).astype(np.float32)
+    # Each returns what PyOpenGL returns (``queries.returned``): a numpy scalar for one value,
+    # (4, 4) for a matrix, (n,) otherwise; zeros of that form where the call errs.
 
-    @_entry()
-    def glGetDoublev(self, pname: int) -> np.ndarray:
-        return self.queries.get("glGetDoublev", int(pname))
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float32))
+    def glGetFloatv(self, pname: int) -> Returned:
+        """``pname``'s value, float32."""
+        return returned(self.queries.get("glGetFloatv", int(pname)), np.float32)
 
-    @_entry()
-    def glGetIntegerv(self, pname: int) -> np.ndarray:
-        return self.queries.get_integer(int(pname))
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float64))
+    def glGetDoublev(self, pname: int) -> Returned:
+        """``pname``'s value, float64."""
+        return returned(self.queries.get("glGetDoublev", int(pname)), np.float64)
 
-    @_entry()
-    def glGetBooleanv(self, pname: int) -> np.ndarray:
-        return (self.queries.get("glGetBooleanv", int(pname)) != 0).astype(np.uint8)
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.int32))
+    def glGetIntegerv(self, pname: int) -> Returned:
+        """``pname``'s value, int32: colours, normals and depths mapped linearly (§6.1.2)."""
+        return returned(self.queries.get_integer(int(pname)), np.int32)
+
+    @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.uint8))
+    def glGetBooleanv(self, pname: int) -> Returned:
+        """``pname``'s value, uint8 GL_TRUE or GL_FALSE (non-zero is GL_TRUE, §6.1.2)."""
+        return returned(self.queries.get("glGetBooleanv", int(pname)) != 0, np.uint8)
 
 
 def _normalized(row: np.ndarray, gl_type: int) -> np.ndarray:
@@ -1073,15 +1121,16 @@ def _normalized(row: np.ndarray, gl_type: int) -> np.ndarray:
 def _parameters(values: Any, count: int, gl_type: int, function: str) -> np.ndarray:
     """The first ``count`` of ``values`` as parameters of ``gl_type`` hold them: (count,) float64.
 
-    GL_FLOAT rounds to float32 and GL_DOUBLE keeps them; an integer type takes integers in its
-    range only (Table 2.2), anything else being a malformed call (TypeError naming the range)."""
+    GL_FLOAT rounds to float32 and GL_DOUBLE keeps them; an integer type (its values integers,
+    as the entry point's annotations ask, ``arguments.py``) takes those in its range only
+    (Table 2.2), anything else being a malformed call (TypeError naming the range)."""
     v = _floats(values, count, function)
     if gl_type == enums.GL_FLOAT:
         return _f32(v)
     if gl_type == enums.GL_DOUBLE:
         return v
     info = np.iinfo(ARRAY_TYPES[gl_type])
-    if not np.all((v == np.floor(v)) & (v >= info.min) & (v <= info.max)):
+    if not np.all((v >= info.min) & (v <= info.max)):
         raise TypeError(f"{function}: expected integers in [{info.min}, {info.max}], got {v.tolist()}")
     return v
 

@@ -15,16 +15,18 @@ from glfixed_ref import Context
 def test_defaults() -> None:
     """§6.2's state tables: the scissor box is the window, every channel is written,
     blending is (ONE, ZERO), the alpha test ALWAYS against 0, the logic op COPY, no offset."""
-    ctx = Context(12, 7)
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [0, 0, 12, 7]
-    assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 1, 1, 1]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_ONE]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST).tolist() == [gl.GL_ZERO]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_ALWAYS]
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.0]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_COPY]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [0.0]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS).tolist() == [0.0]
+    assert fragment_state(Context(12, 7)) == ([0, 0, 12, 7], [1, 1, 1, 1], gl.GL_ONE, gl.GL_ZERO, gl.GL_ALWAYS, 0.0,
+                                             gl.GL_COPY, 0.0, 0.0)
+
+
+def fragment_state(ctx: Context) -> tuple:
+    """The scissor box, colour mask, blend source and destination, alpha function and reference,
+    logic op, polygon offset factor and units, as the queries return them."""
+    return (ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist(), ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist(),
+            ctx.glGetIntegerv(gl.GL_BLEND_SRC), ctx.glGetIntegerv(gl.GL_BLEND_DST),
+            ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC), ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF),
+            ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE), ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR),
+            ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS))
 
 
 def test_setters_store_what_the_queries_return() -> None:
@@ -36,25 +38,18 @@ def test_setters_store_what_the_queries_return() -> None:
     ctx.glLogicOp(gl.GL_XOR)
     ctx.glPolygonOffset(1.5, -2.0)
     assert ctx.glGetError() == gl.GL_NO_ERROR
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [1, 2, 3, 4]
-    assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 0, 1, 0]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_SRC_ALPHA_SATURATE]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_DST).tolist() == [gl.GL_ONE_MINUS_CONSTANT_ALPHA]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_GEQUAL]
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.25]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_XOR]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [1.5]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_UNITS).tolist() == [-2.0]
+    assert fragment_state(ctx) == ([1, 2, 3, 4], [1, 0, 1, 0], gl.GL_SRC_ALPHA_SATURATE, gl.GL_ONE_MINUS_CONSTANT_ALPHA,
+                                   gl.GL_GEQUAL, 0.25, gl.GL_XOR, 1.5, -2.0)
 
 
 def test_the_alpha_reference_is_clamped() -> None:
     """§4.1.4: ref is clamped to [0, 1]; as an integer it maps linearly (§6.1.2), 1.0 to 2^31 - 1."""
     ctx = Context()
     ctx.glAlphaFunc(gl.GL_LESS, 1.5)
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [1.0]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_REF).tolist() == [2**31 - 1]
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 1.0
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_REF) == 2**31 - 1
     ctx.glAlphaFunc(gl.GL_LESS, -3.0)
-    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF).tolist() == [0.0]
+    assert ctx.glGetFloatv(gl.GL_ALPHA_TEST_REF) == 0.0
 
 
 @pytest.mark.parametrize("call, code", [
@@ -117,20 +112,20 @@ def test_the_colour_buffer_and_scissor_groups_save_this_state() -> None:
     ctx.glPolygonOffset(2.0, 3.0)
     ctx.glPopAttrib()
     assert ctx.glGetBooleanv(gl.GL_COLOR_WRITEMASK).tolist() == [1, 1, 1, 1]
-    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC).tolist() == [gl.GL_ONE]
-    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC).tolist() == [gl.GL_ALWAYS]
-    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE).tolist() == [gl.GL_COPY]
+    assert ctx.glGetIntegerv(gl.GL_BLEND_SRC) == gl.GL_ONE
+    assert ctx.glGetIntegerv(gl.GL_ALPHA_TEST_FUNC) == gl.GL_ALWAYS
+    assert ctx.glGetIntegerv(gl.GL_LOGIC_OP_MODE) == gl.GL_COPY
     assert ctx.glGetIntegerv(gl.GL_SCISSOR_BOX).tolist() == [0, 0, 8, 8]
-    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR).tolist() == [0.0]
+    assert ctx.glGetFloatv(gl.GL_POLYGON_OFFSET_FACTOR) == 0.0
 
 
 def test_an_enable_the_model_does_not_apply_still_answers_its_queries() -> None:
     """glIsEnabled and glGet* read an enable the rasterizer ignores as GL does (initially off)."""
     ctx = Context()
-    assert ctx.glGetBooleanv(gl.GL_FOG).tolist() == [0]
+    assert ctx.glGetBooleanv(gl.GL_FOG) == 0
     ctx.glEnable(gl.GL_FOG)
-    assert ctx.glGetBooleanv(gl.GL_FOG).tolist() == [1] and ctx.glIsEnabled(gl.GL_FOG)
-    assert ctx.glGetIntegerv(gl.GL_SCISSOR_TEST).tolist() == [0]
+    assert ctx.glGetBooleanv(gl.GL_FOG) == 1 and ctx.glIsEnabled(gl.GL_FOG)
+    assert ctx.glGetIntegerv(gl.GL_SCISSOR_TEST) == 0
     assert ctx.glGetError() == gl.GL_NO_ERROR
 
 
