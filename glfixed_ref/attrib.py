@@ -41,7 +41,7 @@ class Group:
 GROUPS: dict[int, Group] = {
     enums.GL_CURRENT_BIT: Group(("current_color", "current_normal", "current_tex_coords", "unspecified")),
     enums.GL_POINT_BIT: Group(("point_size",), (enums.GL_POINT_SMOOTH,)),
-    enums.GL_LINE_BIT: Group((), (enums.GL_LINE_SMOOTH, enums.GL_LINE_STIPPLE)),
+    enums.GL_LINE_BIT: Group(("line_width",), (enums.GL_LINE_SMOOTH, enums.GL_LINE_STIPPLE)),
     enums.GL_POLYGON_BIT: Group(("front_face", "cull_face_mode", "polygon_offset", "polygon_mode"),
                                 (enums.GL_CULL_FACE, enums.GL_POLYGON_SMOOTH, enums.GL_POLYGON_STIPPLE,
                                  enums.GL_POLYGON_OFFSET_FILL, enums.GL_POLYGON_OFFSET_LINE,

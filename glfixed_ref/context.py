@@ -336,6 +336,7 @@ class Context:
         self.viewport = np.array([0, 0, self.width, self.height], dtype=np.int64)
         self.depth_range = np.array([0.0, 1.0])
         self.point_size = 1.0
+        self.line_width = 1.0
         self.current_color = np.array([1.0, 1.0, 1.0, 1.0])
         self.current_normal = np.array([0.0, 0.0, 1.0])
         self.current_tex_coords = np.array([0.0, 0.0, 0.0, 1.0])
@@ -735,6 +736,14 @@ class Context:
         if not size > 0:
             raise invalid_value("glPointSize", f"size {size} <= 0")
         self.point_size = float(np.float32(size))
+
+    @_entry()
+    def glLineWidth(self, width: float) -> None:
+        """§3.4.2: the width of non-antialiased lines, rounded to the nearest integer when drawn
+        (the rasterizer draws width 1; a draw of wider lines leaves its pixels unmodelled)."""
+        if not width > 0:
+            raise invalid_value("glLineWidth", f"width {width} <= 0")
+        self.line_width = float(np.float32(width))
 
     # -- current values and vertices (§2.7) --------------------------------------------------
     # The glVertex, glNormal and glColor forms are made from ATTRIBUTE_COMMANDS (the

@@ -499,6 +499,8 @@ class Pipeline:
             ctx.framebuffer.undefined()
         elif prim.kind == "line" and plan is not None:
             ctx.unmodelled.add("lines under per-pixel shading")
+        elif prim.kind == "line" and not ctx.line_width < 1.5:     # §3.4.2: rounded, 0 taken as 1
+            ctx.unmodelled.add("lines wider than 1 (glLineWidth)")
         else:
             order = np.roll(np.arange(len(idx)), -1) if quad_from_v1 else np.arange(len(idx))
             if not convex and not clipped:

@@ -81,6 +81,7 @@ class QueryTable:
             enums.GL_MAX_VIEWPORT_DIMS: lambda: (self.MAX_VIEWPORT_DIMS, self.MAX_VIEWPORT_DIMS),
             enums.GL_DEPTH_RANGE: lambda: c.depth_range,
             enums.GL_POINT_SIZE: lambda: c.point_size,
+            enums.GL_LINE_WIDTH: lambda: c.line_width,
             enums.GL_COLOR_CLEAR_VALUE: lambda: c.clear_color,
             enums.GL_DEPTH_CLEAR_VALUE: lambda: c.clear_depth,
             enums.GL_DEPTH_FUNC: lambda: c.depth_func,

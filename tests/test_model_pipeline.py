@@ -796,3 +796,24 @@ def test_a_line_pixel_is_never_certain_and_a_unit_away_is_possible() -> None:
     assert maybe[7:10, 1:15].all() and not maybe[:6].any() and not maybe[11:].any()
     assert (lo[..., :3] == 0).all()
     assert hi[8, 2, 0] == 255
+
+
+def test_line_width_is_state_and_a_wide_line_leaves_its_pixels_unmodelled() -> None:
+    """§3.4.2: glLineWidth sets a width that rounds to the nearest integer when drawn (0 rounding
+    to 1); width <= 0 is GL_INVALID_VALUE and changes nothing; GL_LINE_WIDTH reads it and
+    GL_LINE_BIT saves it.  The rasterizer draws width 1 (1.4 rounds to it); a wider line's draw
+    leaves the pixel layer unmodelled, with that reason."""
+    ctx = Context(8, 8)
+    ctx.glLineWidth(0.0)
+    assert ctx.glGetError() == gl.GL_INVALID_VALUE and ctx.glGetFloatv(gl.GL_LINE_WIDTH) == 1.0
+    ctx.glLineWidth(1.4)
+    ctx.glPushAttrib(gl.GL_LINE_BIT)
+    ctx.glLineWidth(3.0)
+    assert ctx.glGetFloatv(gl.GL_LINE_WIDTH) == 3.0
+    ctx.glPopAttrib()
+    assert ctx.glGetFloatv(gl.GL_LINE_WIDTH) == np.float32(1.4)
+    immediate(gl.GL_LINES, [(-0.5, 0, 0), (0.5, 0, 0)])(ctx)
+    assert not ctx.unmodelled
+    ctx.glLineWidth(2.0)
+    immediate(gl.GL_LINES, [(-0.5, 0, 0), (0.5, 0, 0)])(ctx)
+    assert ctx.unmodelled == {"lines wider than 1 (glLineWidth)"}
