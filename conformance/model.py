@@ -23,14 +23,16 @@ class ModelExecutor:
 
     shading: every context's ``Context.shading`` ("gouraud", or "phong" for per-pixel lighting).
     rasterizer: the profile the pixel prediction follows (``Context(rasterizer=...)``).
+    bounds: ``Context(bounds=...)``; without them the pixel bounds and reasons stay None.
     """
 
-    def __init__(self, precision: str = "float64", shading: str = "gouraud", rasterizer: str = "llvmpipe") -> None:
+    def __init__(self, precision: str = "float64", shading: str = "gouraud", rasterizer: str = "llvmpipe",
+                 bounds: bool = True) -> None:
         self.precision = precision
         self.shading = shading
         self.rasterizer = rasterizer
-        self.ctx = gl.Context(1, 1, precision=precision, rasterizer=rasterizer, record_terms=True)
-        self.ctx.shading = shading
+        self.bounds = bounds
+        self.ctx = self._context(1, 1)
         self.info = {"renderer": "glfixed_ref", "version": f"model ({precision})"}
         self.records: list[VertexRecord | None] = []
         self.optional_items: list[FeedbackItem] = []
@@ -43,9 +45,14 @@ class ModelExecutor:
         self.viewport: list[float] = [0.0, 0.0, 1.0, 1.0]
         self.depth_range: list[float] = [0.0, 1.0]
 
+    def _context(self, width: int, height: int) -> gl.Context:
+        ctx = gl.Context(width, height, precision=self.precision, rasterizer=self.rasterizer, record_terms=True,
+                         bounds=self.bounds)
+        ctx.shading = self.shading
+        return ctx
+
     def reset(self, width: int, height: int) -> None:
-        self.ctx = gl.Context(width, height, precision=self.precision, rasterizer=self.rasterizer, record_terms=True)
-        self.ctx.shading = self.shading
+        self.ctx = self._context(width, height)
 
     def call(self, name: str, args: Sequence[Any]) -> Any:
         entry = getattr(self.ctx, name, None)
@@ -74,8 +81,9 @@ class ModelExecutor:
 
     def read_pixels(self) -> np.ndarray:
         w, h = self.ctx.width, self.ctx.height
-        self.pixel_lo, self.pixel_hi = self.ctx.pixel_bounds(0, 0, w, h)
-        self.pixel_reasons = self.ctx.framebuffer.reasons(0, 0, w, h)
+        if self.bounds:
+            self.pixel_lo, self.pixel_hi = self.ctx.pixel_bounds(0, 0, w, h)
+            self.pixel_reasons = self.ctx.framebuffer.reasons(0, 0, w, h)
         self.unmodelled = sorted(self.ctx.unmodelled)
         return self.ctx.glReadPixels(0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
 
@@ -144,10 +152,11 @@ def hull_run(runs: Sequence[ModelRun]) -> ModelRun | None:
 
 
 def run_model(scene: dict[str, Any], passes: Sequence[str] = PASSES, precision: str = "float64",
-              shading: str = "gouraud", rasterizer: str = "llvmpipe") -> ModelRun:
+              shading: str = "gouraud", rasterizer: str = "llvmpipe", bounds: bool = True) -> ModelRun:
     """Run a decoded scene through the model (``shading``: ``Context.shading``; ``rasterizer``:
-    the profile of ``glfixed_ref.raster.RASTERIZERS`` the pixel prediction follows)."""
-    executor = ModelExecutor(precision, shading, rasterizer)
+    the profile of ``glfixed_ref.raster.RASTERIZERS`` the pixel prediction follows; ``bounds``:
+    ``Context(bounds=...)``)."""
+    executor = ModelExecutor(precision, shading, rasterizer, bounds)
     observation = run_scene(executor, scene, passes)
     return ModelRun(observation, executor.records, executor.pixel_lo, executor.pixel_hi,
                     executor.pixel_reasons, executor.unmodelled, executor.viewport, executor.depth_range,

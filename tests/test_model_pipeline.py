@@ -473,18 +473,26 @@ def test_vertex_arrays_equal_immediate_mode(call: str, mode: int, order: list) -
                                                   normals=ARRAY_NORMALS[order]))
 
     def draw(ctx: Context) -> None:
-        ctx.glVertexPointer(3, gl.GL_FLOAT, 0, ARRAY_VERTICES)
-        ctx.glNormalPointer(gl.GL_FLOAT, 0, ARRAY_NORMALS)
-        ctx.glColorPointer(4, gl.GL_FLOAT, 0, ARRAY_COLOURS)
-        for array in (gl.GL_VERTEX_ARRAY, gl.GL_NORMAL_ARRAY, gl.GL_COLOR_ARRAY):
-            ctx.glEnableClientState(array)
+        _array_pointers(ctx)
         if call == "glDrawArrays":
             ctx.glDrawArrays(mode, order[0], len(order))
         else:
             ctx.glDrawElements(mode, len(order), gl.GL_UNSIGNED_SHORT, np.array(order, np.uint16))
 
-    got = feedback(_lit_context(), draw)
-    assert [t for t, _ in got] == [t for t, _ in expected]
+    _assert_same_feedback(feedback(_lit_context(), draw), expected)
+
+
+def _array_pointers(ctx: Context) -> None:
+    """ARRAY_VERTICES, ARRAY_NORMALS and ARRAY_COLOURS as the enabled vertex, normal and colour arrays."""
+    ctx.glVertexPointer(3, gl.GL_FLOAT, 0, ARRAY_VERTICES)
+    ctx.glNormalPointer(gl.GL_FLOAT, 0, ARRAY_NORMALS)
+    ctx.glColorPointer(4, gl.GL_FLOAT, 0, ARRAY_COLOURS)
+    for array in (gl.GL_VERTEX_ARRAY, gl.GL_NORMAL_ARRAY, gl.GL_COLOR_ARRAY):
+        ctx.glEnableClientState(array)
+
+
+def _assert_same_feedback(got: list, expected: list) -> None:
+    assert got and [t for t, _ in got] == [t for t, _ in expected]
     for (_, a), (_, b) in zip(got, expected):
         assert np.array_equal(a, b)
 
@@ -507,17 +515,11 @@ def test_colour_material_tracks_a_colour_array_as_immediate_mode(face: int, mode
                                          normals=ARRAY_NORMALS[order]))
 
     def draw(ctx: Context) -> None:
-        ctx.glVertexPointer(3, gl.GL_FLOAT, 0, ARRAY_VERTICES)
-        ctx.glNormalPointer(gl.GL_FLOAT, 0, ARRAY_NORMALS)
-        ctx.glColorPointer(4, gl.GL_FLOAT, 0, ARRAY_COLOURS)
-        for array in (gl.GL_VERTEX_ARRAY, gl.GL_NORMAL_ARRAY, gl.GL_COLOR_ARRAY):
-            ctx.glEnableClientState(array)
+        _array_pointers(ctx)
         ctx.glDrawElements(gl.GL_TRIANGLES, len(order), gl.GL_UNSIGNED_INT, np.array(order, np.uint32))
 
-    got = feedback(lit(), draw)
-    assert len(got) == len(expected) == 2
-    for (_, a), (_, b) in zip(got, expected):
-        assert np.array_equal(a, b)
+    assert len(expected) == 2
+    _assert_same_feedback(feedback(lit(), draw), expected)
 
 
 def test_arrays_are_read_when_the_draw_executes() -> None:
