@@ -139,46 +139,33 @@ def attenuation() -> list[Case]:
     """A positional light at height d over the centre, under each attenuation term."""
     cases = []
     n = 0
-    for term, (k0, k1, k2) in ATTENUATION_TERMS.items():
-        for d in (0.25, 0.5, 1.0, 2.0, 4.0, 8.0):
-            cases += _pair(
-                "attenuation", f"{term}-distance-{_g(d)}", n,
-                setup=[
-                    ["glEnable", "GL_LIGHT0"],
-                    ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0.0, 0.0, d, 1.0]],
-                    ["glLightf", "GL_LIGHT0", "GL_CONSTANT_ATTENUATION", k0],
-                    ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", k1],
-                    ["glLightf", "GL_LIGHT0", "GL_QUADRATIC_ATTENUATION", k2],
-                    ["glLightModelfv", "GL_LIGHT_MODEL_AMBIENT", [0.0, 0.0, 0.0, 1.0]],
-                ],
-                draw_of=_surface,
-                queries=[["glGetLightfv", "GL_LIGHT0", p] for p in ("GL_CONSTANT_ATTENUATION", "GL_LINEAR_ATTENUATION", "GL_QUADRATIC_ATTENUATION")],
-                projection="ortho",
-                description=f"attenuation ({k0}, {k1}, {k2}) with the light {d} above the surface",
-            )
-            n += 1
-    # The same under a specular material (shininess 20), where the attenuation scales the
-    # highlight too (§2.14.1: att_i multiplies the ambient, diffuse and specular terms).
-    for term, (k0, k1, k2) in ATTENUATION_TERMS.items():
-        for d in (0.5, 2.0):
-            cases += _pair(
-                "attenuation", f"{term}-distance-{_g(d)}-specular", n,
-                setup=[
-                    ["glEnable", "GL_LIGHT0"],
-                    ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0.2, 0.1, d, 1.0]],
-                    ["glLightf", "GL_LIGHT0", "GL_CONSTANT_ATTENUATION", k0],
-                    ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", k1],
-                    ["glLightf", "GL_LIGHT0", "GL_QUADRATIC_ATTENUATION", k2],
-                    ["glLightModelfv", "GL_LIGHT_MODEL_AMBIENT", [0.0, 0.0, 0.0, 1.0]],
-                    ["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.6, 0.6, 0.6, 1.0]],
-                    ["glMaterialf", "GL_FRONT", "GL_SHININESS", 20.0],
-                ],
-                draw_of=_surface,
-                queries=[["glGetLightfv", "GL_LIGHT0", p] for p in ("GL_CONSTANT_ATTENUATION", "GL_LINEAR_ATTENUATION", "GL_QUADRATIC_ATTENUATION")],
-                projection="ortho",
-                description=f"attenuation ({k0}, {k1}, {k2}) with the light {d} above the surface, specular shininess 20",
-            )
-            n += 1
+    # Then under a specular material (shininess 20), where the attenuation scales the highlight
+    # too (§2.14.1: att_i multiplies the ambient, diffuse and specular terms).
+    specular = [["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.6, 0.6, 0.6, 1.0]],
+                ["glMaterialf", "GL_FRONT", "GL_SHININESS", 20.0]]
+    for distances, light_xy, extra, suffix in (((0.25, 0.5, 1.0, 2.0, 4.0, 8.0), (0.0, 0.0), [], ""),
+                                               ((0.5, 2.0), (0.2, 0.1), specular, "-specular")):
+        for term, (k0, k1, k2) in ATTENUATION_TERMS.items():
+            for d in distances:
+                cases += _pair(
+                    "attenuation", f"{term}-distance-{_g(d)}{suffix}", n,
+                    setup=[
+                        ["glEnable", "GL_LIGHT0"],
+                        ["glLightfv", "GL_LIGHT0", "GL_POSITION", [*light_xy, d, 1.0]],
+                        ["glLightf", "GL_LIGHT0", "GL_CONSTANT_ATTENUATION", k0],
+                        ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", k1],
+                        ["glLightf", "GL_LIGHT0", "GL_QUADRATIC_ATTENUATION", k2],
+                        ["glLightModelfv", "GL_LIGHT_MODEL_AMBIENT", [0.0, 0.0, 0.0, 1.0]],
+                        *extra,
+                    ],
+                    draw_of=_surface,
+                    queries=[["glGetLightfv", "GL_LIGHT0", p]
+                             for p in ("GL_CONSTANT_ATTENUATION", "GL_LINEAR_ATTENUATION", "GL_QUADRATIC_ATTENUATION")],
+                    projection="ortho",
+                    description=f"attenuation ({k0}, {k1}, {k2}) with the light {d} above the surface"
+                                + (", specular shininess 20" if extra else ""),
+                )
+                n += 1
     return cases
 
 
