@@ -15,6 +15,7 @@ from typing import Any, Protocol, Sequence
 import numpy as np
 
 from glfixed_ref import enums
+from glfixed_ref.lists import MAX_LIST_NESTING
 
 from .observation import NOT_CHECKED, FeedbackItem, Observation
 
@@ -45,13 +46,51 @@ class Executor(Protocol):
 
 #: Floats per GL_3D_COLOR vertex: window x, y, z and RGBA (§5.3, Table 5.2).
 VERTEX_FLOATS = 7
+#: The most vertices the feedback buffer is sized for per display list: as many as a scene's
+#: calls could make without lists (``scene.MAX_CALLS``).
+MAX_LIST_VERTICES = 100_000
 
 
-def feedback_size(draw: Sequence[Call]) -> int:
-    """A feedback buffer large enough for any clipping of the draw list's vertices (floats)."""
-    vertices = sum(_vertex_count(call) for call in draw)
+def feedback_size(draw: Sequence[Call], setup: Sequence[Call] = ()) -> int:
+    """A feedback buffer large enough for any clipping of the draw list's vertices (floats),
+    with those of the display lists it calls, as the setup and the draw list define them."""
+    lists = _list_vertices([*setup, *draw])
+    vertices = sum(_vertex_count(call) + _called_vertices(call, lists) for call in draw)
     # A clipped triangle gains at most 6 vertices; every vertex may start its own token.
     return 1024 + 16 * (VERTEX_FLOATS + 2) * max(vertices, 1)
+
+
+def _list_vertices(calls: Sequence[Call]) -> dict[int, int]:
+    """The most vertices each display list that ``calls`` define may make when called (its
+    largest definition's, with the lists it calls, nested at most MAX_LIST_NESTING deep, each
+    glCallLists counted as its n calls of the largest list), at most MAX_LIST_VERTICES."""
+    own: dict[int, int] = {}
+    nested: dict[int, list[Call]] = {}
+    defining: int | None = None
+    for call in calls:
+        if call[0] == "glNewList":
+            defining, count, inner = int(call[1]), 0, []
+        elif call[0] == "glEndList" and defining is not None:
+            own[defining] = max(own.get(defining, 0), count)
+            nested.setdefault(defining, []).extend(inner)
+            defining = None
+        elif defining is not None:
+            count += _vertex_count(call)
+            inner += [call] if call[0] in ("glCallList", "glCallLists") else []
+    made: dict[int, int] = dict.fromkeys(own, 0)
+    for _ in range(MAX_LIST_NESTING):          # depth by depth: what a call nested this deep makes
+        made = {name: min(MAX_LIST_VERTICES, own[name] + sum(_called_vertices(c, made) for c in nested[name]))
+                for name in own}
+    return made
+
+
+def _called_vertices(call: Call, lists: dict[int, int]) -> int:
+    """The vertices the lists that ``call`` calls may make (``_list_vertices``)."""
+    if call[0] == "glCallList":
+        return lists.get(int(call[1]), 0)
+    if call[0] == "glCallLists":
+        return max(int(call[1]), 0) * max(lists.values(), default=0)
+    return 0
 
 
 def _vertex_count(call: Call) -> int:
@@ -85,7 +124,7 @@ def run_scene(executor: Executor, scene: dict[str, Any], passes: Sequence[str] =
         executor.reset(width, height)
         _run_calls(executor, scene["setup"], obs.errors)
         _run_queries(executor, scene["queries"], obs)
-        executor.begin_feedback(feedback_size(scene["draw"]))
+        executor.begin_feedback(feedback_size(scene["draw"], scene["setup"]))
         _run_calls(executor, scene["draw"], obs.errors)
         count, buffer = executor.end_feedback()
         obs.feedback_overflow = count < 0

@@ -38,6 +38,9 @@ ENTRY_POINTS: frozenset[str] = frozenset(name for name in dir(glfixed_ref.Contex
 #: them itself would take the feedback buffer, the render mode or the error flag from it.
 RUNNER_CALLS: frozenset[str] = frozenset({"glFeedbackBuffer", "glRenderMode", "glReadPixels", "glGetError"})
 
+#: The queries besides glGet*: what they return is compared like a glGet's values.
+QUERY_CALLS: frozenset[str] = frozenset({"glIsEnabled", "glIsList"})
+
 #: The call lists of a scene, in the order ``replay.run_scene`` performs them.
 SECTIONS: tuple[str, ...] = ("setup", "queries", "draw")
 REQUIRED_KEYS: tuple[str, ...] = ("name", "size", "tags", *SECTIONS)
@@ -211,6 +214,9 @@ def _validated(data: Any, path: str | Path) -> dict[str, Any]:
 #: Calls that draw or open a primitive: ``_check_arguments`` binds their arguments but does not
 #: perform them (a scene's drawing is the run's work, not its check's).
 _DRAWING_CALLS = frozenset({"glBegin", "glEnd", "glDrawArrays", "glDrawElements", "glArrayElement", "glClear"})
+#: Calls that open and close a display list: not performed either, so that the calls between
+#: them run on the scratch context (a compiled call would not run until the list is called).
+_LIST_DEFINITION_CALLS = frozenset({"glNewList", "glEndList"})
 
 
 def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
@@ -236,7 +242,7 @@ def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
                 problem = _integer_problem(signature.parameters[parameter].annotation, value)
                 if problem:
                     raise SceneError(path, section, index, f"malformed call: {name}{signature}: {parameter} {problem}")
-            if name in _DRAWING_CALLS:
+            if name in _DRAWING_CALLS or name in _LIST_DEFINITION_CALLS:
                 continue
             try:
                 entry(*args)
@@ -278,8 +284,8 @@ def _decode_call(call: Any, path: str | Path, section: str, index: int) -> list[
     if name not in ENTRY_POINTS:
         hint = _did_you_mean(name, ENTRY_POINTS - RUNNER_CALLS)
         raise SceneError(path, section, index, f"unknown entry point {name!r}{hint}")
-    if section == "queries" and not (name.startswith("glGet") or name == "glIsEnabled"):
-        raise SceneError(path, section, index, f"{name} is not a query; queries holds glGet* and glIsEnabled calls (move it to setup)")
+    if section == "queries" and not (name.startswith("glGet") or name in QUERY_CALLS):
+        raise SceneError(path, section, index, f"{name} is not a query; queries holds glGet*, glIsEnabled and glIsList calls (move it to setup)")
     args = []
     for position, arg in enumerate(call[1:], start=1):
         try:

@@ -3,7 +3,7 @@
 Each group of GL 1.5's state tables (§6.2, their "Attribute" column) is a set of the
 context's fields and of its enables.  A push copies the fields of every group in the mask; a pop
 puts back what that push saved and nothing else.  Groups whose state the model does not hold
-(accumulation, evaluators, lists, pixel modes, stencil values, textures, hints) save only their
+(accumulation, evaluators, pixel modes, stencil values, textures, hints) save only their
 enables, which the model does hold.
 """
 
@@ -57,6 +57,7 @@ GROUPS: dict[int, Group] = {
                                      (enums.GL_ALPHA_TEST, enums.GL_BLEND, enums.GL_DITHER,
                                       enums.GL_COLOR_LOGIC_OP, enums.GL_INDEX_LOGIC_OP)),
     enums.GL_EVAL_BIT: Group((), (enums.GL_AUTO_NORMAL,)),
+    enums.GL_LIST_BIT: Group(("list_base",)),
     enums.GL_TEXTURE_BIT: Group((), (enums.GL_TEXTURE_1D, enums.GL_TEXTURE_2D)),
     enums.GL_SCISSOR_BIT: Group(("scissor_box",), (enums.GL_SCISSOR_TEST,)),
     enums.GL_MULTISAMPLE_BIT: Group((), (enums.GL_MULTISAMPLE, enums.GL_SAMPLE_ALPHA_TO_COVERAGE,

@@ -22,6 +22,7 @@ from .attrib import AttribStack
 from .errors import GLError, enum_name, invalid_enum, invalid_operation, invalid_value
 from .feedback import FEEDBACK_TYPES, FeedbackBuffer
 from .fragment import DESTINATION_FACTORS, LOGIC_OPS, SOURCE_FACTORS
+from .lists import DisplayLists
 from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, Vertices, material_rows
 from .raster import Framebuffer, Rasterizer, rasterizer_of
 from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
@@ -50,6 +51,10 @@ def _entry(inside_begin: bool = False) -> Callable[[F], F]:
         @functools.wraps(function)
         def entry(self: "Context", *args: Any) -> Any:
             try:
+                # A command given while a list is being defined goes into it (lists.py, §5.4);
+                # under GL_COMPILE it is not executed now.
+                if self.lists.compiles(function.__name__) and not self.lists.compile(self, function.__name__, args):
+                    return None
                 if self._batch is not None and not inside_begin:
                     raise invalid_operation(function.__name__, "not allowed between glBegin and glEnd")
                 return function(self, *args)
@@ -303,6 +308,8 @@ class Context:
         self.unmodelled: set[str] = set()
         self.pipeline = Pipeline(self, record_terms)
         self.attrib_stack = AttribStack()
+        self.lists = DisplayLists()
+        self.list_base = 0                                 # GL_LIST_BASE (glListBase)
         self.queries = QueryTable(self)
         self._batch: Batch | None = None
 
@@ -631,6 +638,43 @@ class Context:
     def glPopAttrib(self) -> None:
         self.attrib_stack.pop(self)
         self._track_color()    # tracked parameters follow the current colour at all times (§2.14.3)
+
+    # -- display lists (§5.4; lists.py) -------------------------------------------------------
+
+    @_entry()
+    def glNewList(self, list: int, mode: int) -> None:
+        self.lists.new_list(int(list), int(mode))
+
+    @_entry()
+    def glEndList(self) -> None:
+        self.lists.end_list()
+
+    @_entry(inside_begin=True)      # §2.6.3: CallList and CallLists are allowed between Begin and End
+    def glCallList(self, list: int) -> None:
+        self.lists.call(self, int(list))
+
+    @_entry(inside_begin=True)
+    def glCallLists(self, n: int, type: int, lists: Any) -> None:
+        """The lists GL_LIST_BASE + each of the n offsets in ``lists`` (n values of ``type``; n
+        times 2, 3 or 4 bytes for GL_2_BYTES ...) names, in order (§5.4)."""
+        for name in self.lists.names(int(n), int(type), lists, self.list_base):
+            self.lists.call(self, name)
+
+    @_entry()
+    def glListBase(self, base: int) -> None:
+        self.list_base = int(base)
+
+    @_entry()
+    def glGenLists(self, range: int) -> int:
+        return self.lists.gen(int(range))
+
+    @_entry()
+    def glDeleteLists(self, list: int, range: int) -> None:
+        self.lists.delete(int(list), int(range))
+
+    @_entry()
+    def glIsList(self, list: int) -> bool:
+        return self.lists.is_list(int(list))
 
     # -- viewport (§2.11.1) -------------------------------------------------------------------
 

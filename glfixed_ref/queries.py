@@ -16,6 +16,7 @@ from . import enums
 from . import matrix as mx
 from .attrib import MAX_ATTRIB_STACK_DEPTH
 from .errors import invalid_enum
+from .lists import MAX_LIST_NESTING
 from .pipeline import CAPS
 from .state import GL_MAX_LIGHTS
 
@@ -85,6 +86,10 @@ class QueryTable:
             enums.GL_RED_BITS: lambda: 8, enums.GL_GREEN_BITS: lambda: 8,
             enums.GL_BLUE_BITS: lambda: 8, enums.GL_ALPHA_BITS: lambda: 8,
             enums.GL_DEPTH_BITS: lambda: 24,
+            enums.GL_LIST_INDEX: lambda: c.lists.index,
+            enums.GL_LIST_MODE: lambda: c.lists.mode,
+            enums.GL_LIST_BASE: lambda: c.list_base,
+            enums.GL_MAX_LIST_NESTING: lambda: MAX_LIST_NESTING,
         }
         for cap in CAPS:     # every enable is a glGet* pname too
             self.table[cap] = lambda cap=cap: c.is_on(cap)

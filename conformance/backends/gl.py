@@ -7,9 +7,11 @@ and as plain Python values; this module turns them into what the C entry points 
 
 - a list argument of a typed entry point (``glLightfv``, ``glColor4ubv``, ``glLoadMatrixf``) is a
   contiguous numpy array of the type the name's suffix says (f: float32, d: float64, i: int32...);
-- the data of ``glVertexPointer``/``glNormalPointer``/``glColorPointer`` and the indices of
-  ``glDrawElements`` become arrays of their GL type argument, kept referenced until the next
-  ``reset`` (GL reads client arrays at draw time, and PyOpenGL keeps no reference under OSMesa);
+- the data of ``glVertexPointer``/``glNormalPointer``/``glColorPointer``, the indices of
+  ``glDrawElements`` and the offsets of ``glCallLists`` become arrays of their GL type argument,
+  kept referenced until the next ``reset`` (GL reads client arrays at draw time, and PyOpenGL
+  keeps no reference under OSMesa), passed to the raw entry points (PyOpenGL's glCallLists
+  wrapper takes the array alone and infers its type);
 - ``glGet*v``, ``glGetLight*v`` and ``glGetMaterial*v`` return the values GL wrote, as a 1-D array.
 
 A Python exception inside PyOpenGL (an argument of the wrong type) comes out as ``GLCallError``
@@ -53,6 +55,10 @@ _GL_TYPES: dict[int, type[np.generic]] = {
     enums.GL_UNSIGNED_INT: np.uint32,
     enums.GL_FLOAT: np.float32,
     enums.GL_DOUBLE: np.float64,
+    # glCallLists's offsets of 2, 3 or 4 unsigned bytes each (§5.4).
+    enums.GL_2_BYTES: np.uint8,
+    enums.GL_3_BYTES: np.uint8,
+    enums.GL_4_BYTES: np.uint8,
 }
 
 #: numpy dtype of an entry point's type suffix (§2.3: b s i f d ub us ui, then v for a vector).
@@ -63,7 +69,8 @@ _SUFFIXES: dict[str, type[np.generic]] = {
 _SUFFIX = re.compile(r"(ub|us|ui|b|s|i|f|d)v?$")
 
 #: Entry points that take a client array last: the index of their GL type argument.
-_CLIENT_ARRAYS = {"glVertexPointer": 1, "glNormalPointer": 0, "glColorPointer": 1, "glDrawElements": 2}
+_CLIENT_ARRAYS = {"glVertexPointer": 1, "glNormalPointer": 0, "glColorPointer": 1, "glDrawElements": 2,
+                  "glCallLists": 1}
 
 #: The state queries (§6.1): the dtype each one writes.
 _QUERIES: dict[str, type[np.generic]] = {
@@ -165,7 +172,8 @@ class GLExecutor:
         return out[: math.prod(_glget_size_mapping.get(args[-1], (0,)))]
 
     def _with_client_array(self, name: str, args: Sequence[Any]) -> Any:
-        """A pointer or glDrawElements call whose last argument, the data, is a (nested) list."""
+        """A pointer, glDrawElements or glCallLists call whose last argument, the data, is a
+        (nested) list."""
         *head, data = args
         # An invalid type gets GL_INVALID_ENUM and GL never reads the data: any dtype will do.
         dtype = _GL_TYPES.get(head[_CLIENT_ARRAYS[name]], np.float64)

@@ -26,7 +26,8 @@ from ..scene import Case, decode
 from .images import PixelArrays
 
 #: Entry points whose last argument is client data, and the index of their GL type argument.
-CLIENT_ARRAYS = {"glVertexPointer": 1, "glNormalPointer": 0, "glColorPointer": 1, "glDrawElements": 2}
+CLIENT_ARRAYS = {"glVertexPointer": 1, "glNormalPointer": 0, "glColorPointer": 1, "glDrawElements": 2,
+                 "glCallLists": 1}
 
 _ENV = Environment(loader=PackageLoader("conformance.report", "templates"), autoescape=False,
                    undefined=StrictUndefined, keep_trailing_newline=True)
@@ -107,5 +108,5 @@ def script(case: Case, backend: str, pixels: PixelArrays | None) -> str:
         expected=json.dumps(expectations(case, pixels), allow_nan=False),
         not_checked=NOT_CHECKED, query_relative=QUERY_RELATIVE,
         position_tolerance=POSITION_TOLERANCE, depth_tolerance=DEPTH_TOLERANCE,
-        client_arrays=CLIENT_ARRAYS, feedback_floats=feedback_size(decoded["draw"]),
+        client_arrays=CLIENT_ARRAYS, feedback_floats=feedback_size(decoded["draw"], decoded["setup"]),
     )
