@@ -52,12 +52,16 @@ MAX_LIST_VERTICES = 100_000
 
 
 def feedback_size(draw: Sequence[Call], setup: Sequence[Call] = ()) -> int:
-    """A feedback buffer large enough for any clipping of the draw list's vertices (floats),
-    with those of the display lists it calls, as the setup and the draw list define them."""
-    lists = _list_vertices([*setup, *draw])
-    vertices = sum(_vertex_count(call) + _called_vertices(call, lists) for call in draw)
+    """A feedback buffer large enough for any clipping of the draw list's vertices (floats)."""
     # A clipped triangle gains at most 6 vertices; every vertex may start its own token.
-    return 1024 + 16 * (VERTEX_FLOATS + 2) * max(vertices, 1)
+    return 1024 + 16 * (VERTEX_FLOATS + 2) * max(vertices_drawn(draw, setup), 1)
+
+
+def vertices_drawn(draw: Sequence[Call], setup: Sequence[Call] = ()) -> int:
+    """The most vertices the draw list makes: its own, with those of the display lists it calls
+    as the setup and the draw list define them (``_list_vertices``)."""
+    lists = _list_vertices([*setup, *draw])
+    return sum(_vertex_count(call) + _called_vertices(call, lists) for call in draw)
 
 
 def _list_vertices(calls: Sequence[Call]) -> dict[int, int]:

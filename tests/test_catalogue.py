@@ -11,6 +11,7 @@ import pytest
 
 from conformance.catalogue import FAMILIES, all_cases
 from conformance.catalogue.geometry import PRIMITIVES
+from conformance.replay import vertices_drawn
 from conformance.scene import Case, decode
 
 
@@ -51,9 +52,7 @@ def test_scenes_are_small_and_start_alike() -> None:
     for c in catalogue():
         assert tuple(c.scene["size"]) in ((32, 32), (48, 48)), c.id
         assert c.scene["setup"][0] == ["glDisable", "GL_DITHER"], c.id
-        vertices = sum(1 for call in c.scene["draw"] if call[0].startswith("glVertex") or call[0] == "glArrayElement")
-        vertices += sum(call[3] for call in c.scene["draw"] if call[0] == "glDrawArrays")
-        vertices += sum(call[2] for call in c.scene["draw"] if call[0] == "glDrawElements")
+        vertices = vertices_drawn(c.scene["draw"], c.scene["setup"])     # with the display lists it calls
         assert 1 <= vertices <= 120, (c.id, vertices)
 
 

@@ -10,12 +10,12 @@ from __future__ import annotations
 from collections import Counter
 
 from ..scene import Case
-from . import attrib, colormaterial, fragment, hard, light, lightmodel, material, primitives, random_states, sweeps
+from . import attrib, colormaterial, fragment, hard, light, lightmodel, lists, material, primitives, random_states, sweeps
 from .compose import FAMILIES
 
 __all__ = ["FAMILIES", "all_cases"]
 
-_MODULES = (light, material, lightmodel, colormaterial, attrib, fragment, primitives, sweeps, random_states, hard)
+_MODULES = (light, material, lightmodel, colormaterial, attrib, fragment, lists, primitives, sweeps, random_states, hard)
 
 
 def all_cases() -> list[Case]:

@@ -25,6 +25,7 @@ FAMILIES: dict[str, str] = {
     "colormaterial": "glColorMaterial: every face and mode, tracking and its errors",
     "attrib": "glPushAttrib/glPopAttrib: each group restores its state and leaves the rest; the stack's errors",
     "fragment": "per-fragment state held but not applied: each setter, its errors and queries, its attribute groups",
+    "lists": "display lists: materials and geometry in lists, compile and execute, nesting, glCallLists, deletion, errors",
     "primitive": "every primitive type, shading, draw path (immediate, arrays, elements) and projection",
     "lambert": "sweep: the angle between the normal and a directional light",
     "specular": "sweep: the specular exponent (shininess)",
