@@ -39,6 +39,9 @@ ENTRY_POINTS: frozenset[str] = frozenset(name for name in dir(glfixed_ref.Contex
 #: them itself would take the feedback buffer, the render mode or the error flag from it.
 RUNNER_CALLS: frozenset[str] = frozenset({"glFeedbackBuffer", "glRenderMode", "glReadPixels", "glGetError"})
 
+#: The queries besides glGet*: what they return is compared like a glGet's values.
+QUERY_CALLS: frozenset[str] = frozenset({"glIsEnabled", "glIsList"})
+
 #: The call lists of a scene, in the order ``replay.run_scene`` performs them.
 SECTIONS: tuple[str, ...] = ("setup", "queries", "draw")
 REQUIRED_KEYS: tuple[str, ...] = ("name", "size", "tags", *SECTIONS)
@@ -217,6 +220,9 @@ def _validated(data: Any, path: str | Path) -> dict[str, Any]:
 #: Calls that draw or open a primitive: ``_check_arguments`` binds their arguments but does not
 #: perform them (a scene's drawing is the run's work, not its check's).
 _DRAWING_CALLS = frozenset({"glBegin", "glEnd", "glDrawArrays", "glDrawElements", "glArrayElement", "glClear"})
+#: Calls that open and close a display list: not performed either, so that the calls between
+#: them run on the scratch context (a compiled call would not run until the list is called).
+_LIST_DEFINITION_CALLS = frozenset({"glNewList", "glEndList"})
 
 
 def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
@@ -226,7 +232,7 @@ def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
 
     The calls bind to the signatures of ``glfixed_ref.Context``, their arguments are checked
     against its parameters' GL types as the model checks every call (``glfixed_ref.arguments``),
-    and all but _DRAWING_CALLS run on a scratch context, whose TypeError says what is
+    and all but _DRAWING_CALLS and _LIST_DEFINITION_CALLS run on a scratch context, whose TypeError says what is
     malformed: the model raises TypeError for
     malformed calls only, whatever the state (what a call gets wrong in GL terms is a GL error,
     recorded when the scene runs).  Anything else the model raises is left for the run to report.
@@ -242,7 +248,7 @@ def _check_arguments(decoded: dict[str, Any], path: str | Path) -> None:
                 raise SceneError(path, section, index, f"malformed call: {name}{signature}: {error}") from None
             try:
                 arguments.check(name, arguments.kinds_of(getattr(glfixed_ref.Context, name)), args)
-                if name not in _DRAWING_CALLS:
+                if name not in _DRAWING_CALLS and name not in _LIST_DEFINITION_CALLS:
                     entry(*args)
             except TypeError as error:
                 raise SceneError(path, section, index, f"malformed call: {error}") from None
@@ -265,8 +271,8 @@ def _decode_call(call: Any, path: str | Path, section: str, index: int) -> list[
     if name not in ENTRY_POINTS:
         hint = _did_you_mean(name, ENTRY_POINTS - RUNNER_CALLS, _TYPO_CUTOFF)
         raise SceneError(path, section, index, f"unknown entry point {name!r}{hint or _NOT_MODELLED}")
-    if section == "queries" and not (name.startswith("glGet") or name == "glIsEnabled"):
-        raise SceneError(path, section, index, f"{name} is not a query; queries holds glGet* and glIsEnabled calls (move it to setup)")
+    if section == "queries" and not (name.startswith("glGet") or name in QUERY_CALLS):
+        raise SceneError(path, section, index, f"{name} is not a query; queries holds glGet*, glIsEnabled and glIsList calls (move it to setup)")
     args = []
     for position, arg in enumerate(call[1:], start=1):
         try:

@@ -122,7 +122,7 @@ def test_bad_file(tmp_path: Path, text: str, section: str | None, index: int | N
     assert str(error) == ": ".join(p for p in (str(path), where, error.message) if p is not None)
 
 
-@pytest.mark.parametrize("name", ["glPolygonStipple", "glTexImage2D", "glLineWidth", "glTexGeni", "glRectf"])
+@pytest.mark.parametrize("name", ["glPolygonStipple", "glTexImage2D", "glLineStipple", "glTexGeni", "glRectf"])
 def test_an_unmodelled_command_is_not_called_a_misspelling(tmp_path: Path, name: str) -> None:
     """A command the model lacks gets no suggestion of another that merely shares a stem or a
     suffix with it (glPolygonStipple is no misspelt glPolygonOffset, glRectf no glRotatef)."""
