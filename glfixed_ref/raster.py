@@ -36,6 +36,7 @@ import numpy as np
 
 from glfixed_ref import enums
 from glfixed_ref.shading import PerPixel, shade_fragments
+from glfixed_ref.tiers import numba_imports
 
 EDGE = 1
 SPLIT = 2
@@ -613,11 +614,15 @@ class Framebuffer:
         py = oy[:, None, None] + np.arange(bh)[None, :, None] + np.zeros((1, 1, bw), np.int64)
         inside_buffer = (px >= 0) & (px < self.width) & (py >= 0) & (py < self.height)
 
-        covered = self._covered_by_llvmpipe(x, y, px, py)
-        edges = np.arange(n), (np.arange(n) + 1) % n
-        maybe, certain, single = (self._coverage_band(x[:, None, None], y[:, None, None], moved[:, None, None],
-                                                      px + 0.5, py + 0.5, *edges) if self.with_bounds
-                                  else (covered, covered, np.full(covered.shape, -1)))
+        if numba_imports():
+            covered, maybe, certain, single = self._compiled_coverage(x, y, moved, ox, oy, bh, bw)
+        else:
+            covered = self._covered_by_llvmpipe(x, y, px, py)
+            edges = np.arange(n), (np.arange(n) + 1) % n
+            maybe, certain, single = self._coverage_band(x[:, None, None], y[:, None, None], moved[:, None, None],
+                                                         px + 0.5, py + 0.5, *edges)
+        if not self.with_bounds:
+            maybe, certain, single = covered, covered, np.full(covered.shape, -1)
         p, r, c = np.nonzero(inside_buffer & (maybe | covered))
         certain, single = certain[p, r, c], single[p, r, c]
         optional = polys.optional[p]
@@ -663,6 +668,27 @@ class Framebuffer:
             edge_side=edge_side,
         )
 
+    def _compiled_coverage(self, x: np.ndarray, y: np.ndarray, moved: np.ndarray, ox: np.ndarray, oy: np.ndarray,
+                           height: int, width: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``_covered_by_llvmpipe`` and ``_coverage_band`` of polygons x, y (P, n) over their boxes
+        of height x width pixels from (ox, oy) (P,), by the numba engine (``coverage_kernel``),
+        bitwise the same: (covered, maybe, certain, single), each (P, H, W)."""
+        from . import coverage_kernel
+
+        sx, sy, _ = self._snapped_counter_clockwise(x, y)
+        band_x, band_y, error, sign = self._band_vertices(x, y, moved)
+        return coverage_kernel.run(sx, sy, self.rasterizer.subpixel_bits, band_x, band_y, x, y, error, sign, ox, oy,
+                                   height, width)
+
+    def _snapped_counter_clockwise(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """llvmpipe's snapped vertices of polygons x, y (P, n), counter-clockwise: sx, sy (P, n)
+        int64 in units of 2^-bits px, and twice each one's signed area before reordering (P,)."""
+        bits = self.rasterizer.subpixel_bits
+        sx, sy = snap_to_subpixel(x, bits), snap_to_subpixel(y, bits)
+        area = np.sum(sx * np.roll(sy, -1, axis=1) - np.roll(sx, -1, axis=1) * sy, axis=1)
+        ccw = np.where(area[:, None] < 0, np.flip(np.arange(x.shape[1])), np.arange(x.shape[1]))  # (P, n)
+        return np.take_along_axis(sx, ccw, axis=1), np.take_along_axis(sy, ccw, axis=1), area
+
     def _covered_by_llvmpipe(self, x: np.ndarray, y: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
         """§3.5.1 point sampling at pixel centres with llvmpipe's snapping and fill rule (the prediction).
 
@@ -670,10 +696,7 @@ class Framebuffer:
         Exact integer edge functions in units of 2^-bits px.  Returns (P, H, W) bool.
         """
         bits = self.rasterizer.subpixel_bits
-        sx, sy = snap_to_subpixel(x, bits), snap_to_subpixel(y, bits)
-        area = np.sum(sx * np.roll(sy, -1, axis=1) - np.roll(sx, -1, axis=1) * sy, axis=1)  # (P,) twice the area
-        ccw = np.where(area[:, None] < 0, np.flip(np.arange(x.shape[1])), np.arange(x.shape[1]))  # (P, n)
-        sx, sy = np.take_along_axis(sx, ccw, axis=1), np.take_along_axis(sy, ccw, axis=1)
+        sx, sy, area = self._snapped_counter_clockwise(x, y)
         cx = (px << bits) + (1 << (bits - 1))
         cy = (py << bits) + (1 << (bits - 1))
         inside = np.broadcast_to((area != 0)[:, None, None], px.shape).copy()
@@ -683,6 +706,22 @@ class Framebuffer:
             edge = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
             inside &= fill_rule(edge, bx - ax, by - ay)
         return inside
+
+    def _band_vertices(self, x: np.ndarray, y: np.ndarray, moved: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The positions (..., n) about which each vertex of polygons x, y (..., n) may sit, and
+        within what error e (..., n) (``snapped_positions`` under exact snapping,
+        ``position_error`` of the exact one otherwise; ``moved`` the vertex transform's), and
+        each polygon's winding sign (...) of those positions, +1 or -1."""
+        bits = self.rasterizer.subpixel_bits
+        if self.rasterizer.exact_snapping:
+            (x, error_x), (y, error_y) = snapped_positions(x, moved, bits), snapped_positions(y, moved, bits)
+            error = np.maximum(error_x, error_y)
+        else:
+            magnitude = np.maximum(np.abs(x).max(axis=-1), np.abs(y).max(axis=-1))
+            error = position_error(magnitude, bits)[..., None] + moved
+        area = np.sum(x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y, axis=-1)
+        return x, y, error, np.where(area < 0, -1.0, 1.0)
 
     def _coverage_band(
         self, x: np.ndarray, y: np.ndarray, moved: np.ndarray, cx: np.ndarray, cy: np.ndarray, start: np.ndarray,
@@ -701,16 +740,8 @@ class Framebuffer:
         (start[k], end[k]) a maybe-centre is uncertain of, -1 where it is certain or uncertain
         of several; all of the broadcast shape.
         """
-        bits = self.rasterizer.subpixel_bits
         exact_x, exact_y = x, y
-        if self.rasterizer.exact_snapping:
-            (x, error_x), (y, error_y) = snapped_positions(x, moved, bits), snapped_positions(y, moved, bits)
-            error = np.maximum(error_x, error_y)
-        else:
-            magnitude = np.maximum(np.abs(x).max(axis=-1), np.abs(y).max(axis=-1))
-            error = position_error(magnitude, bits)[..., None] + moved
-        area = np.sum(x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y, axis=-1)
-        sign = np.where(area < 0, -1.0, 1.0)
+        x, y, error, sign = self._band_vertices(x, y, moved)
         maybe = np.ones(np.broadcast_shapes(cx.shape, x.shape[:-1]), bool)
         certain = maybe.copy()
         single = np.full(maybe.shape, -1, np.int64)

@@ -339,3 +339,33 @@ def test_polygon_of_many_vertices_takes_the_convex_combination_bound():
     _, lo, hi, why = render([polygon(xy, colors)])
     assert (lo[4, 4, 0], hi[4, 4, 0]) == (51, 153) and why[4, 4] & SPLIT
 
+
+
+@pytest.mark.parametrize("profile", ["llvmpipe", "softpipe", "generic"])
+def test_the_coverage_kernel_is_the_numpy_coverage(profile: str) -> None:
+    """The numba engine of the coverage tests (``coverage_kernel``) gives, bitwise, what the
+    numpy path gives: llvmpipe's coverage and the band's maybe, certain and single edge, over
+    random triangles and quads, some with vertices on the 1/256 grid (centres exactly on
+    edges), repeated vertices and slivers, under each profile's snapping."""
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(7)
+    fb = Framebuffer(32, 32, RASTERIZERS[profile])
+    for n in (3, 4):
+        x, y = rng.uniform(0, 24, (300, n)), rng.uniform(0, 24, (300, n))
+        x[:100], y[:100] = np.round(x[:100] * 2) / 2, np.round(y[:100] * 2) / 2        # on the grid
+        x[100:150, 1], y[100:150, 1] = x[100:150, 0], y[100:150, 0]                    # a vertex repeated
+        x[150:200, 2], y[150:200, 2] = x[150:200, 0] + 1e-3, y[150:200, 0] + 20         # slivers
+        if n == 4:        # convex quads: the triangles' hull order would not be convex; take a rectangle's
+            x[:, 2], y[:, 2] = x[:, 1], y[:, 0]
+        moved = rng.uniform(0, 1e-3, (300, n)) * (rng.random((300, 1)) < 0.3)
+        ox, oy = np.floor(x.min(axis=1) - 1).astype(np.int64), np.floor(y.min(axis=1) - 1).astype(np.int64)
+        size = 32
+        px = ox[:, None, None] + np.arange(size)[None, None, :] + np.zeros((1, size, 1), np.int64)
+        py = oy[:, None, None] + np.arange(size)[None, :, None] + np.zeros((1, 1, size), np.int64)
+        covered = fb._covered_by_llvmpipe(x, y, px, py)
+        edges = np.arange(n), (np.arange(n) + 1) % n
+        band = fb._coverage_band(x[:, None, None], y[:, None, None], moved[:, None, None], px + 0.5, py + 0.5, *edges)
+        kernel = fb._compiled_coverage(x, y, moved, ox, oy, size, size)
+        for numpy_answer, kernel_answer in zip((covered, *band), kernel):
+            assert np.array_equal(numpy_answer, kernel_answer)
+        assert covered.any() and band[0].any() and not band[1].all()
