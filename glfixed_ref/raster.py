@@ -992,11 +992,19 @@ class Framebuffer:
         d = b_f - a_f
         length2 = np.sum(d * d, axis=1)
         safe = np.where(length2 > 0, length2, 1.0)
-        # t at the centre, not clamped: a fragment beyond an end extrapolates (llvmpipe does).
+        # §3.4.1's t at the centre, its projection on the segment, not clamped: a fragment beyond
+        # an end extrapolates.  llvmpipe interpolates along the major axis alone (the centre's
+        # x, or y, between the ends'): the prediction takes that, the bound both.
         t = ((px + 0.5 - a_f[:, 0]) * d[:, 0] + (py + 0.5 - a_f[:, 1]) * d[:, 1]) / safe
+        major_axis = np.where(x_major[line], 0, 1)
+        along = np.take_along_axis(d, major_axis[:, None], axis=1)[:, 0]
+        start = np.take_along_axis(a_f, major_axis[:, None], axis=1)[:, 0]
+        centre = np.where(x_major[line], px, py) + 0.5
+        t_major = (centre - start) / np.where(along != 0, along, 1.0)
         # The fragment another rule produces here may take t from a centre a unit away, and the
-        # ends may sit error away: t within reach of this centre's.
+        # ends may sit error away: t within reach of this centre's, either way of taking it.
         reach_t = (np.abs(d).sum(axis=1) + 2 * error[line] * np.sqrt(length2)) / safe
+        t_low, t_high = np.minimum(t, t_major) - reach_t, np.maximum(t, t_major) + reach_t
         wa, wb = clip_w[line, 0], clip_w[line, 1]
 
         def toward_b(t: np.ndarray) -> np.ndarray:           # the perspective-correct weight of b
@@ -1010,8 +1018,8 @@ class Framebuffer:
             return (sum(np.maximum(m, 0) * lo + np.minimum(m, 0) * hi for m, lo, hi in parts),
                     sum(np.maximum(m, 0) * hi + np.minimum(m, 0) * lo for m, lo, hi in parts))
 
-        value = (1 - toward_b(t)) * color[line, 0, 0] + toward_b(t) * color[line, 0, 1]
-        first, last = toward_b(t - reach_t), toward_b(t + reach_t)
+        value = (1 - toward_b(t_major)) * color[line, 0, 0] + toward_b(t_major) * color[line, 0, 1]
+        first, last = toward_b(t_low), toward_b(t_high)
         # Each extreme is piecewise linear in the weight, bending at 0 and 1 only.
         weights = [first, last, np.clip(0.0, first, last), np.clip(1.0, first, last)]
         low = np.min([extremes(w)[0] for w in weights], axis=0)
@@ -1019,7 +1027,7 @@ class Framebuffer:
         lo, hi = rgba8_bounds(np.clip(low, 0, 1), np.clip(high, 0, 1), PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(high))
         predicted = color_to_rgba8(np.clip(value, 0, 1))
         z = window[line, :, 2] * DEPTH_MAX                                    # (F, 2) counts
-        at = np.stack([t - reach_t, t + reach_t], axis=1)
+        at = np.stack([t_low, t_high], axis=1)
         z_ends = (1 - at) * z[:, :1] + at * z[:, 1:]
         depth_error = PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(z).max(axis=1)
         return [_Fragments(
@@ -1031,7 +1039,7 @@ class Framebuffer:
             lo=np.minimum(lo, predicted),
             hi=np.maximum(hi, predicted),
             reasons=np.full(len(line), EDGE, np.uint8),
-            depth=(1 - t) * z[:, 0] + t * z[:, 1],
+            depth=(1 - t_major) * z[:, 0] + t_major * z[:, 1],
             depth_lo=depth_counts_bounds(z_ends.min(axis=1), depth_error)[0],
             depth_hi=depth_counts_bounds(z_ends.max(axis=1), depth_error)[1],
             depth_key=_depth_keys(window)[line],

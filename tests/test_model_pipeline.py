@@ -819,3 +819,28 @@ def test_line_width_is_state_and_a_wide_line_leaves_its_pixels_unmodelled() -> N
     ctx.glLineWidth(2.0)
     immediate(gl.GL_LINES, [(-0.5, 0, 0), (0.5, 0, 0)])(ctx)
     assert ctx.unmodelled == {"lines wider than 1 (glLineWidth)"}
+
+
+def test_a_sloped_line_admits_both_ways_of_taking_t() -> None:
+    """§3.4.1 takes t as the projection of the centre on the segment, t = (p - p_a).d / |d|^2;
+    llvmpipe takes it along the major axis, (x - x_a) / d_x, and the prediction follows it.  On
+    the segment (2.2, 3.1)-(13.6, 9.7), red to blue, the pixel that column 7 produces (row
+    floor(3.1 + 0.579 * 5.3) = 6) has both colours inside its bound."""
+    ctx = Context(16, 16)
+    ctx.glDisable(gl.GL_DITHER)
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    a, b = np.array([2.2, 3.1]), np.array([13.6, 9.7])
+    ctx.glBegin(gl.GL_LINES)
+    for colour, (x, y) in (((1, 0, 0), a), ((0, 0, 1), b)):
+        ctx.glColor3f(*colour)
+        ctx.glVertex2f(x / 8 - 1, y / 8 - 1)
+    ctx.glEnd()
+    image = ctx.glReadPixels(0, 0, 16, 16, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
+    lo, hi = ctx.pixel_bounds(0, 0, 16, 16)
+    centre, d = np.array([7.5, 6.5]), b - a
+    assert image[6, 7, :3].any()
+    for t in ((centre - a) @ d / (d @ d), (centre[0] - a[0]) / d[0]):
+        byte = np.floor(255 * np.array([1 - t, 0, t]) + 0.5)
+        assert np.all((lo[6, 7, :3] <= byte) & (byte <= hi[6, 7, :3])), t
+    major = (centre[0] - a[0]) / d[0]
+    assert np.abs(image[6, 7, :3] - np.floor(255 * np.array([1 - major, 0, major]) + 0.5)).max() <= 1
