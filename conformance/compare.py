@@ -23,7 +23,7 @@ from glfixed_ref import raster
 from glfixed_ref.errors import enum_name
 from glfixed_ref.evaluate import REASON_NAMES, REASON_UNDEFINED
 from glfixed_ref.assembly import signed_area
-from glfixed_ref.pipeline import VertexRecord
+from glfixed_ref import VertexRecord
 
 from .model import ModelRun
 from .observation import NOT_CHECKED, FeedbackItem, Observation

@@ -12,7 +12,7 @@ from typing import Any, Sequence
 import numpy as np
 
 import glfixed_ref as gl
-from glfixed_ref.pipeline import VertexRecord
+from glfixed_ref import VertexRecord
 
 from .observation import FeedbackItem, Observation
 from .replay import PASSES, run_scene
@@ -69,8 +69,8 @@ class ModelExecutor:
 
     def end_feedback(self) -> tuple[int, np.ndarray]:
         count = int(self.ctx.glRenderMode(gl.GL_RENDER))
-        self.records = list(self.ctx.pipeline.feedback_sources)
-        optional = self.ctx.pipeline.optional_feedback
+        self.records = self.ctx.feedback_records()
+        optional = self.ctx.optional_feedback()
         self.optional_items = [FeedbackItem("polygon", np.hstack([window, color]).astype(np.float32).astype(np.float64))
                                for window, color, _ in optional]
         self.optional_records = [record for _, _, records in optional for record in records]
@@ -83,7 +83,7 @@ class ModelExecutor:
         w, h = self.ctx.width, self.ctx.height
         if self.bounds:
             self.pixel_lo, self.pixel_hi = self.ctx.pixel_bounds(0, 0, w, h)
-            self.pixel_reasons = self.ctx.framebuffer.reasons(0, 0, w, h)
+            self.pixel_reasons = self.ctx.pixel_reasons(0, 0, w, h)
         self.unmodelled = sorted(self.ctx.unmodelled)
         return self.ctx.glReadPixels(0, 0, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
 
@@ -94,7 +94,7 @@ class ModelRun:
 
     vertex_records: one per feedback vertex, in buffer order (None for pass-through tokens).
     optional_items, optional_records: polygons the prediction culls that GL may return facing
-        the other way (``Pipeline.optional_feedback``), and their vertices' records.
+        the other way (``Context.optional_feedback``), and their vertices' records.
     shading: the ``Context.shading`` it ran with.
     pixel_lo, pixel_hi: (h, w, 4) uint8.  pixel_reasons: (h, w) uint8 flags of raster.py.
     """

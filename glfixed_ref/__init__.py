@@ -7,8 +7,10 @@
     img = ctx.glReadPixels(0, 0, 64, 64, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE)
     lo, hi = ctx.pixel_bounds(0, 0, 64, 64)
 
-numpy only: it never imports PyOpenGL.  ``from glfixed_ref import *`` gives Context, GLError and
-every GL_ constant, as ``from OpenGL.GL import *`` gives PyOpenGL's; the submodules of SUBMODULES
+numpy only: it never imports PyOpenGL.  ``from glfixed_ref import *`` gives Context, GLError, the
+types Context's own calls return (Lighting from ``Context.light``, VertexRecord from
+``Context.feedback_records``) and every GL_ constant, as ``from OpenGL.GL import *`` gives
+PyOpenGL's; the submodules of SUBMODULES
 (``glfixed_ref.glsl``, ``glfixed_ref.tiers``, ...) are attributes, imported on first use.
 """
 
@@ -19,16 +21,17 @@ from importlib import metadata
 from types import ModuleType
 
 from . import enums
-from .context import Context
+from .context import Context, Lighting
 from .enums import *  # noqa: F401,F403  (GL_* constants with the Khronos values)
 from .errors import GLError
+from .pipeline import VertexRecord
 
 try:
     __version__ = metadata.version("glfixed")
 except metadata.PackageNotFoundError:     # a source tree that pip has not installed
     __version__ = "0+unknown"
 
-__all__ = ["Context", "GLError", *enums.BY_NAME]
+__all__ = ["Context", "GLError", "Lighting", "VertexRecord", *enums.BY_NAME]
 
 #: The submodules a user may reach as attributes without importing them.
 SUBMODULES = frozenset({"arguments", "assembly", "attrib", "clip", "compiled", "enums", "errors", "evaluate",

@@ -20,10 +20,12 @@ from . import arguments, enums
 from . import matrix as mx
 from .attrib import AttribStack
 from .errors import GLError, enum_name, invalid_enum, invalid_operation, invalid_value
+from .evaluate import Lit
 from .feedback import FEEDBACK_TYPES, FeedbackBuffer
 from .fragment import DESTINATION_FACTORS, LOGIC_OPS, SOURCE_FACTORS
 from .lists import DisplayLists
-from .pipeline import CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, Vertices, material_rows
+from .pipeline import (CAPS, UNSPECIFIED_COLOR, UNSPECIFIED_NORMAL, Batch, Pipeline, VertexRecord, Vertices,
+                       material_rows)
 from .raster import Framebuffer, Rasterizer, rasterizer_of
 from .tiers import Tier, tier_of
 from .state import (COLOR_MATERIAL_MODES, ClientArray, GL_MAX_LIGHTS, LIGHT_COLORS, LIGHT_MODEL_SIZES, LIGHT_SIZES,
@@ -177,6 +179,47 @@ def _conversion(command: str, gl_type: int) -> str:
     info = np.iinfo(ARRAY_TYPES[gl_type])
     formula = f"c/(2^{info.bits} - 1)" if info.min == 0 else f"(2c + 1)/(2^{info.bits} - 1)"
     return f", each converted to {formula} (Table 2.9)"
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """What ``Context.light`` returns: N vertices lit under a context's state (§2.14.1).
+
+    front: (N, 4) each vertex's front primary colour, clamped to [0, 1] (§2.14.6): the colour
+        that feedback returns for it (a point's, or a front-facing polygon's vertex).
+    back: (N, 4) the back colours, lit with the back material and the negated normal, as a
+        back-facing polygon's vertices take them; None unless lighting and two-sided lighting
+        (GL_LIGHT_MODEL_TWO_SIDE) are on.
+    front_secondary, back_secondary: (N, 4) the secondary colours, zero under
+        GL_SINGLE_COLOR (§2.14.6; the fragment's colour is the sum, §3.9); back_secondary None
+        where back is.
+    front_lo, front_hi, back_lo, back_hi: (N, 4) the bounds of front and back, every value a
+        conforming implementation may give; None unless asked for (``light(bounds=True)``), the
+        back ones also where back is None.
+    With lighting off the colours are the vertices' colours, clamped (§2.14.6)."""
+
+    front: np.ndarray
+    back: np.ndarray | None
+    front_secondary: np.ndarray
+    back_secondary: np.ndarray | None
+    front_lo: np.ndarray | None = None
+    front_hi: np.ndarray | None = None
+    back_lo: np.ndarray | None = None
+    back_hi: np.ndarray | None = None
+
+
+def _batch_rows(name: str, values: Any, widths: tuple[int, ...], count: int | None) -> np.ndarray:
+    """``Context.light``'s argument ``name`` as float64 rows (N, width), width one of ``widths``,
+    N ``count`` where given; a ValueError naming the argument otherwise."""
+    shape = f"(N, {' or '.join(map(str, widths))})"
+    try:
+        rows = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"Context.light: {name} must be numbers in an array of shape {shape}") from None
+    if rows.ndim != 2 or rows.shape[1] not in widths or (count is not None and len(rows) != count):
+        rows_of = "" if count is None else f" with N = {count}, as many as positions"
+        raise ValueError(f"Context.light: {name} has shape {rows.shape}; pass an array of shape {shape}{rows_of}")
+    return rows
 
 
 @_attribute_forms
@@ -922,32 +965,42 @@ class Context:
 
     def _array_vertices(self, indices: np.ndarray) -> Vertices:
         """The vertices that glArrayElement of each of ``indices`` (M,) in turn makes (§2.8), all
-        at once: each enabled array's elements, the current values for the others, and each
-        face's material, with the parameters that colour material tracks (§2.14.3) taken from
-        each vertex's colour where a colour array supplies it.  GL_VERTEX_ARRAY is enabled."""
+        at once: each enabled array's elements and the current values for the others
+        (``_vertices``).  GL_VERTEX_ARRAY is enabled."""
         arrays = self._enabled_arrays()
-        count = len(indices)
         vertex = arrays[enums.GL_VERTEX_ARRAY]
-        positions = np.zeros((count, 4))
+        positions = np.zeros((len(indices), 4))
         positions[:, 3] = 1.0
         positions[:, :vertex.size] = vertex.rows()[indices]
-        normals = np.broadcast_to(self.current_normal, (count, 3))
+        normals = colors = None
         if enums.GL_NORMAL_ARRAY in arrays:
             normal = arrays[enums.GL_NORMAL_ARRAY]
             normals = _normalized(normal.rows()[indices], normal.gl_type)
-        colors = np.broadcast_to(self.current_color, (count, 4))
-        tracked: tuple[int, ...] = ()      # without a colour array, the materials track the current colour
         if enums.GL_COLOR_ARRAY in arrays:
             color = arrays[enums.GL_COLOR_ARRAY]
-            colors = np.ones((count, 4))
+            colors = np.ones((len(indices), 4))
             colors[:, :color.size] = _normalized(color.rows()[indices], color.gl_type)
-            if self.is_on(enums.GL_COLOR_MATERIAL):
-                tracked = self.color_material.faces()
+        return self._vertices(positions, normals, colors, self.unspecified & ~self._array_values())
+
+    def _vertices(self, positions: np.ndarray, normals: np.ndarray | None, colors: np.ndarray | None,
+                  unspecified: int) -> Vertices:
+        """The pipeline's Vertices at ``positions`` (N, 4) object coordinates with ``normals``
+        (N, 3) and ``colors`` (N, 4), the current normal and colour where None, and each face's
+        material, with the parameters that colour material tracks (§2.14.3) taken from each
+        vertex's colour where ``colors`` gives it (without, the materials track the current
+        colour already); ``unspecified``: the UNSPECIFIED_* bits of every vertex."""
+        count = len(positions)
+        tracked: tuple[int, ...] = ()
+        if colors is None:
+            colors = np.broadcast_to(self.current_color, (count, 4))
+        elif self.is_on(enums.GL_COLOR_MATERIAL):
+            tracked = self.color_material.faces()
+        if normals is None:
+            normals = np.broadcast_to(self.current_normal, (count, 3))
         front, back = (material_rows(self.materials[face], count, colors if face in tracked else None,
                                      self.color_material.mode) for face in (0, 1))
-        unspecified = np.full(count, self.unspecified & ~self._array_values(), np.int64)
         return Vertices(positions, np.array(normals, np.float64), np.array(colors, np.float64), front, back,
-                        unspecified)
+                        np.full(count, unspecified, np.int64))
 
     def _draw(self, function: str, mode: int, indices: np.ndarray, elements: bool = False) -> None:
         if int(mode) not in PRIMITIVE_MODES:
@@ -1133,6 +1186,54 @@ class Context:
     def pixel_bounds(self, x: int, y: int, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
         """(lo, hi): (height, width, 4) uint8, every value a conforming implementation may produce."""
         return self.framebuffer.bounds(int(x), int(y), int(width), int(height))
+
+    # -- the model's own calls: batch lighting and what it knows of feedback and pixels ----------
+
+    def light(self, positions: Any, normals: Any, colors: Any = None, bounds: bool = False) -> Lighting:
+        """Light N vertices under the current state, as a draw of them lights them (§2.14.1).
+
+        positions: (N, 3) or (N, 4) object coordinates (w 1 where not given).  normals: (N, 3)
+        object-space normals, transformed by the modelview's inverse transpose and normalized or
+        rescaled as GL_NORMALIZE and GL_RESCALE_NORMAL say (§2.11.3).  colors: (N, 4) the
+        vertices' colours, which colour material applies where GL_COLOR_MATERIAL is on
+        (§2.14.3); None takes the current colour for all.  bounds: also compute the colours'
+        bounds (``Lighting.front_lo`` ...), whether or not the context computes its own.
+        The lights, materials, light model, colour material and the modelview are the
+        context's; the colours equal, bit for bit, those its feedback (§5.3) returns for the
+        same vertices drawn with the same normals and colours.  Returns a ``Lighting``.
+
+            ctx = glfixed_ref.Context(); ctx.glEnable(GL_LIGHTING); ctx.glEnable(GL_LIGHT0)
+            lit = ctx.light(positions, normals)        # lit.front: (N, 4)
+        """
+        points = _batch_rows("positions", positions, (3, 4), None)
+        rows = np.hstack([points, np.ones((len(points), 1))]) if points.shape[1] == 3 else points
+        normal_rows = _batch_rows("normals", normals, (3,), len(rows))
+        color_rows = None if colors is None else _batch_rows("colors", colors, (4,), len(rows))
+        given = UNSPECIFIED_NORMAL | (0 if color_rows is None else UNSPECIFIED_COLOR)
+        vertices = self._vertices(rows, normal_rows, color_rows, self.unspecified & ~given)
+        _, _, _, front, back = self.pipeline.light(vertices, bounds=bool(bounds))
+        def of(lit: Lit | None, name: str, wanted: bool = True) -> np.ndarray | None:
+            return getattr(lit, name) if lit is not None and wanted else None
+        return Lighting(front.primary, of(back, "primary"), front.secondary, of(back, "secondary"),
+                        of(front, "primary_lo", bounds), of(front, "primary_hi", bounds),
+                        of(back, "primary_lo", bounds), of(back, "primary_hi", bounds))
+
+    def feedback_records(self) -> list[VertexRecord | None]:
+        """What the model knows of each value group of the feedback buffer since
+        glRenderMode(GL_FEEDBACK), in buffer order: a ``pipeline.VertexRecord`` per vertex (its
+        colour's bounds, REASON_* flags, lit terms), None per glPassThrough token."""
+        return list(self.pipeline.feedback_sources)
+
+    def optional_feedback(self) -> list[tuple[np.ndarray, np.ndarray, list[VertexRecord]]]:
+        """The polygons of the feedback since glRenderMode(GL_FEEDBACK) that the prediction culls
+        but GL may return, finding them facing the other way (their signed area within rounding
+        of 0, §2.14.1): each as its window coordinates (n, 3), colours (n, 4) and vertex records."""
+        return list(self.pipeline.optional_feedback)
+
+    def pixel_reasons(self, x: int, y: int, width: int, height: int) -> np.ndarray:
+        """Why each pixel's ``pixel_bounds`` are wide: (height, width) uint8 of the flags of
+        ``raster.REASON_NAMES`` (edge, split, tie, vertex, depth, facing), 0 where lo == hi."""
+        return self.framebuffer.reasons(int(x), int(y), int(width), int(height))
 
     # -- state queries (§6.1) -----------------------------------------------------------------
 

@@ -302,10 +302,13 @@ class Pipeline:
         self.feedback_sources = []
         self.optional_feedback = []
 
-    def light(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray, np.ndarray, Lit, Lit | None]:
+    def light(self, vertices: Vertices, bounds: bool | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, Lit, Lit | None]:
         """Eye (N, 4), clip (N, 4) coordinates, the clip coordinates' rounding error (N, 4,
-        ``clip_errors``) and the front (and back) lit colours of a batch's vertices."""
+        ``clip_errors``) and the front (and back) lit colours of a batch's vertices; the colours'
+        bounds computed where ``bounds`` (None: where the context computes them)."""
         ctx = self.ctx
+        bounds = ctx.bounds if bounds is None else bounds
         positions = vertices.positions
         with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
             eye = positions @ ctx.modelview.T
@@ -321,11 +324,11 @@ class Pipeline:
             normals = self.normals(vertices)
         plan = self.plan()
         front = light_vertices(plan, eye, normals, vertices.front,
-                               tier=ctx.precision, terms=self.record_terms, bounds=ctx.bounds)
+                               tier=ctx.precision, terms=self.record_terms, bounds=bounds)
         back = None
         if ctx.light_model.two_side:
             back = light_vertices(plan, eye, -normals, vertices.back,
-                                  tier=ctx.precision, terms=self.record_terms, bounds=ctx.bounds)
+                                  tier=ctx.precision, terms=self.record_terms, bounds=bounds)
         # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
         used = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
         front = _unspecified(front, (unspecified & used) != 0)
