@@ -460,15 +460,19 @@ class Context:
 
     @_entry()
     def glEnable(self, cap: int) -> None:
+        """Turn capability ``cap`` on: GL_LIGHTING, GL_LIGHTi (§2.14.1), GL_NORMALIZE (§2.11.3), GL_CULL_FACE
+        (§3.5.1) ...; GL_INVALID_ENUM for one the model does not know."""
         self._set_cap("glEnable", cap, True)
 
     @_entry()
     def glDisable(self, cap: int) -> None:
+        """Turn capability ``cap`` off (as glEnable names them; §2.14.1, §2.11.3, §3.5.1 ...)."""
         self._set_cap("glDisable", cap, False)
 
     @_entry(failed=lambda ctx, cap: enums.GL_FALSE)
     def glIsEnabled(self, cap: int) -> int:
-        """GL_TRUE or GL_FALSE, an int as PyOpenGL returns it (GL_FALSE where the call errs)."""
+        """Whether ``cap`` is on (§6.1.3): GL_TRUE or GL_FALSE, an int as PyOpenGL returns it (GL_FALSE where
+        the call errs)."""
         cap = int(cap)
         if cap in CLIENT_ARRAYS:
             return int(cap in self.client_enabled)
@@ -513,18 +517,23 @@ class Context:
 
     @_entry()
     def glLightf(self, light: int, pname: int, param: float) -> None:
+        """Set one scalar parameter of ``light`` (GL_SPOT_EXPONENT, GL_SPOT_CUTOFF, the attenuations; §2.14.2)."""
         self._light("glLightf", light, pname, [param], False, False)
 
     @_entry()
     def glLighti(self, light: int, pname: int, param: int) -> None:
+        """As glLightf, from a GLint (§2.14.2)."""
         self._light("glLighti", light, pname, [param], False, True)
 
     @_entry()
     def glLightfv(self, light: int, pname: int, params: Sequence[float]) -> None:
+        """Set parameter ``pname`` of light ``light`` from ``params``; positions and directions are taken to eye
+        coordinates by the current modelview (§2.14.2)."""
         self._light("glLightfv", light, pname, params, True, False)
 
     @_entry()
     def glLightiv(self, light: int, pname: int, params: Sequence[int]) -> None:
+        """As glLightfv, from GLints; colours mapped linearly to [-1, 1] (§2.14.2, Table 2.9)."""
         self._light("glLightiv", light, pname, params, True, True)
 
     def _get_light(self, function: str, light: int, pname: int) -> np.ndarray:
@@ -536,7 +545,7 @@ class Context:
     @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.float32))
     def glGetLightfv(self, light: int, pname: int) -> Returned:
         """The light's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,), or a numpy scalar
-        for one value (GL_SPOT_CUTOFF); positions and directions in eye coordinates."""
+        for one value (GL_SPOT_CUTOFF); positions and directions in eye coordinates (§6.1.3)."""
         return returned(self._get_light("glGetLightfv", light, pname), np.float32)
 
     @_entry(failed=lambda ctx, light, pname: returned(np.zeros(LIGHT_SIZES.get(pname, 1)), np.int32))
@@ -566,18 +575,23 @@ class Context:
 
     @_entry(inside_begin=True)
     def glMaterialf(self, face: int, pname: int, param: float) -> None:
+        """Set one scalar parameter (GL_SHININESS) of the ``face`` material(s) (§2.14.2)."""
         self._material("glMaterialf", face, pname, [param], False, False)
 
     @_entry(inside_begin=True)
     def glMateriali(self, face: int, pname: int, param: int) -> None:
+        """As glMaterialf, from a GLint (§2.14.2)."""
         self._material("glMateriali", face, pname, [param], False, True)
 
     @_entry(inside_begin=True)
     def glMaterialfv(self, face: int, pname: int, params: Sequence[float]) -> None:
+        """Set parameter ``pname`` of the ``face`` material(s) (GL_FRONT, GL_BACK, GL_FRONT_AND_BACK) from
+        ``params`` (§2.14.2)."""
         self._material("glMaterialfv", face, pname, params, True, False)
 
     @_entry(inside_begin=True)
     def glMaterialiv(self, face: int, pname: int, params: Sequence[int]) -> None:
+        """As glMaterialfv, from GLints; colours mapped linearly to [-1, 1] (§2.14.2, Table 2.9)."""
         self._material("glMaterialiv", face, pname, params, True, True)
 
     def _get_material(self, function: str, face: int, pname: int) -> np.ndarray:
@@ -590,7 +604,7 @@ class Context:
     @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.float32))
     def glGetMaterialfv(self, face: int, pname: int) -> Returned:
         """The material's ``pname`` as PyOpenGL returns it: float32, (4,) or (3,) (GL_COLOR_INDEXES),
-        or a numpy scalar for one value (GL_SHININESS)."""
+        or a numpy scalar for one value (GL_SHININESS; §6.1.3)."""
         return returned(self._get_material("glGetMaterialfv", face, pname), np.float32)
 
     @_entry(failed=lambda ctx, face, pname: returned(np.zeros(MATERIAL_SIZES.get(pname, 1)), np.int32))
@@ -614,24 +628,29 @@ class Context:
 
     @_entry()
     def glLightModelf(self, pname: int, param: float) -> None:
+        """Set one scalar light-model parameter (GL_LIGHT_MODEL_LOCAL_VIEWER, _TWO_SIDE, _COLOR_CONTROL; §2.14.2)."""
         self._light_model("glLightModelf", pname, [param], False, False)
 
     @_entry()
     def glLightModeli(self, pname: int, param: int) -> None:
+        """As glLightModelf, from a GLint (§2.14.2)."""
         self._light_model("glLightModeli", pname, [param], False, True)
 
     @_entry()
     def glLightModelfv(self, pname: int, params: Sequence[float]) -> None:
+        """Set light-model parameter ``pname`` (GL_LIGHT_MODEL_AMBIENT, or a scalar one) from ``params`` (§2.14.2)."""
         self._light_model("glLightModelfv", pname, params, True, False)
 
     @_entry()
     def glLightModeliv(self, pname: int, params: Sequence[int]) -> None:
+        """As glLightModelfv, from GLints; colours mapped linearly to [-1, 1] (§2.14.2, Table 2.9)."""
         self._light_model("glLightModeliv", pname, params, True, True)
 
     # -- colour material (§2.14.3) ------------------------------------------------------------
 
     @_entry()
     def glColorMaterial(self, face: int, mode: int) -> None:
+        """Which material parameters of which faces track the current colour under GL_COLOR_MATERIAL (§2.14.3)."""
         self.color_material.set("glColorMaterial", int(face), int(mode))
         self._track_color()
 
@@ -647,18 +666,21 @@ class Context:
 
     @_entry()
     def glShadeModel(self, mode: int) -> None:
+        """GL_SMOOTH (colours interpolated) or GL_FLAT (the provoking vertex's colour, §2.14.7)."""
         if int(mode) not in (enums.GL_FLAT, enums.GL_SMOOTH):
             raise invalid_enum("glShadeModel", "mode", mode)
         self.shade_model = int(mode)
 
     @_entry()
     def glFrontFace(self, mode: int) -> None:
+        """Which winding in window coordinates faces front, GL_CCW or GL_CW (§2.14.1)."""
         if int(mode) not in (enums.GL_CW, enums.GL_CCW):
             raise invalid_enum("glFrontFace", "mode", mode)
         self.front_face = int(mode)
 
     @_entry()
     def glCullFace(self, mode: int) -> None:
+        """Which faces culling discards while GL_CULL_FACE is on: GL_FRONT, GL_BACK or GL_FRONT_AND_BACK (§3.5.1)."""
         if int(mode) not in MATERIAL_FACES:
             raise invalid_enum("glCullFace", "mode", mode)
         self.cull_face_mode = int(mode)
@@ -679,12 +701,14 @@ class Context:
 
     @_entry()
     def glMatrixMode(self, mode: int) -> None:
+        """Which matrix stack the matrix commands act on: GL_MODELVIEW, GL_PROJECTION or GL_TEXTURE (§2.11.2)."""
         if int(mode) not in self.stacks:
             raise invalid_enum("glMatrixMode", "mode", mode)
         self.matrix_mode = int(mode)
 
     @_entry()
     def glLoadIdentity(self) -> None:
+        """Replace the current matrix with the identity (§2.11.2)."""
         self.current_stack.top = np.eye(4)
 
     def _load(self, m: Any, function: str, single: bool) -> None:
@@ -696,26 +720,32 @@ class Context:
 
     @_entry()
     def glLoadMatrixf(self, m: Sequence[float]) -> None:
+        """Replace the current matrix with ``m``, 16 GLfloats in column-major order (§2.11.2)."""
         self._load(m, "glLoadMatrixf", True)
 
     @_entry()
     def glLoadMatrixd(self, m: Sequence[float]) -> None:
+        """Replace the current matrix with ``m``, 16 GLdoubles in column-major order (§2.11.2)."""
         self._load(m, "glLoadMatrixd", False)
 
     @_entry()
     def glMultMatrixf(self, m: Sequence[float]) -> None:
+        """Multiply the current matrix on the right by ``m``, 16 GLfloats in column-major order (§2.11.2)."""
         self._mult(mx.from_gl(_f32(_floats(m, 16, "glMultMatrixf"))))
 
     @_entry()
     def glMultMatrixd(self, m: Sequence[float]) -> None:
+        """Multiply the current matrix on the right by ``m``, 16 GLdoubles in column-major order (§2.11.2)."""
         self._mult(mx.from_gl(_floats(m, 16, "glMultMatrixd")))
 
     @_entry()
     def glPushMatrix(self) -> None:
+        """Push a copy of the current matrix on its stack; GL_STACK_OVERFLOW when the stack is full (§2.11.2)."""
         self.current_stack.push("glPushMatrix")
 
     @_entry()
     def glPopMatrix(self) -> None:
+        """Pop the current matrix stack; GL_STACK_UNDERFLOW when it holds one matrix (§2.11.2)."""
         self.current_stack.pop("glPopMatrix")
 
     def _args(self, args: Sequence[float], single: bool) -> list[float]:
@@ -723,36 +753,44 @@ class Context:
 
     @_entry()
     def glTranslatef(self, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a translation by (x, y, z), GLfloats (§2.11.2)."""
         self._mult(mx.translate(*self._args((x, y, z), True)))
 
     @_entry()
     def glTranslated(self, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a translation by (x, y, z), GLdoubles (§2.11.2)."""
         self._mult(mx.translate(*self._args((x, y, z), False)))
 
     @_entry()
     def glScalef(self, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a scaling by (x, y, z), GLfloats (§2.11.2)."""
         self._mult(mx.scale(*self._args((x, y, z), True)))
 
     @_entry()
     def glScaled(self, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a scaling by (x, y, z), GLdoubles (§2.11.2)."""
         self._mult(mx.scale(*self._args((x, y, z), False)))
 
     @_entry()
     def glRotatef(self, angle: float, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a rotation of ``angle`` degrees about (x, y, z), GLfloats (§2.11.2)."""
         self._mult(mx.rotate(*self._args((angle, x, y, z), True)))
 
     @_entry()
     def glRotated(self, angle: float, x: float, y: float, z: float) -> None:
+        """Multiply the current matrix by a rotation of ``angle`` degrees about (x, y, z), GLdoubles (§2.11.2)."""
         self._mult(mx.rotate(*self._args((angle, x, y, z), False)))
 
     @_entry()
     def glOrtho(self, left: float, right: float, bottom: float, top: float, near: float, far: float) -> None:
+        """Multiply the current matrix by a parallel projection of the given box, eye coordinates (§2.11.2)."""
         if left == right or bottom == top or near == far:
             raise invalid_value("glOrtho", "left == right, bottom == top or near == far")
         self._mult(mx.ortho(left, right, bottom, top, near, far))
 
     @_entry()
     def glFrustum(self, left: float, right: float, bottom: float, top: float, near: float, far: float) -> None:
+        """Multiply the current matrix by a perspective projection of the given frustum (near, far > 0; §2.11.2)."""
         if near <= 0 or far <= 0 or left == right or bottom == top or near == far:
             raise invalid_value("glFrustum", "near or far <= 0, or left == right, bottom == top, near == far")
         self._mult(mx.frustum(left, right, bottom, top, near, far))
@@ -761,10 +799,12 @@ class Context:
 
     @_entry()
     def glPushAttrib(self, mask: int) -> None:
+        """Save the attribute groups of ``mask`` (GL_LIGHTING_BIT, ...) on the server attribute stack (§6.1.14)."""
         self.attrib_stack.push(self, int(mask))
 
     @_entry()
     def glPopAttrib(self) -> None:
+        """Restore the groups the matching glPushAttrib saved (§6.1.14)."""
         self.attrib_stack.pop(self)
         self._track_color()    # tracked parameters follow the current colour at all times (§2.14.3)
 
@@ -772,14 +812,18 @@ class Context:
 
     @_entry()
     def glNewList(self, list: int, mode: int) -> None:
+        """Begin display list ``list``: GL_COMPILE stores the commands that follow, GL_COMPILE_AND_EXECUTE
+        also runs them (§5.4)."""
         self.lists.new_list(int(list), int(mode))
 
     @_entry()
     def glEndList(self) -> None:
+        """End the display list glNewList began (§5.4)."""
         self.lists.end_list()
 
     @_entry(inside_begin=True)      # §2.6.3: CallList and CallLists are allowed between Begin and End
     def glCallList(self, list: int) -> None:
+        """Execute display list ``list`` (one not defined does nothing; §5.4)."""
         self.lists.call(self, int(list))
 
     @_entry(inside_begin=True)
@@ -791,24 +835,29 @@ class Context:
 
     @_entry()
     def glListBase(self, base: int) -> None:
+        """Set GL_LIST_BASE, the offset glCallLists adds to each name (§5.4)."""
         self.list_base = int(base)
 
     @_entry()
     def glGenLists(self, range: int) -> int:
+        """Reserve ``range`` consecutive unused list names and return the first (0 if there are not; §5.4)."""
         return self.lists.gen(int(range))
 
     @_entry()
     def glDeleteLists(self, list: int, range: int) -> None:
+        """Delete the display lists ``list`` to ``list + range - 1`` (§5.4)."""
         self.lists.delete(int(list), int(range))
 
     @_entry()
     def glIsList(self, list: int) -> bool:
+        """Whether ``list`` names a display list (§5.4)."""
         return self.lists.is_list(int(list))
 
     # -- viewport (§2.11.1) -------------------------------------------------------------------
 
     @_entry()
     def glViewport(self, x: int, y: int, width: int, height: int) -> None:
+        """Set the viewport, the window rectangle normalized device coordinates map to (§2.11.1)."""
         if width < 0 or height < 0:
             raise invalid_value("glViewport", f"negative width or height ({width}, {height})")
         max_dim = self.queries.MAX_VIEWPORT_DIMS
@@ -816,10 +865,12 @@ class Context:
 
     @_entry()
     def glDepthRange(self, near: float, far: float) -> None:
+        """Set the window depth range [near, far] normalized device z maps to, each clamped to [0, 1] (§2.11.1)."""
         self.depth_range = np.clip(np.array([near, far], dtype=np.float64), 0.0, 1.0)
 
     @_entry()
     def glPointSize(self, size: float) -> None:
+        """Set the point diameter in pixels (> 0; §3.3)."""
         if not size > 0:
             raise invalid_value("glPointSize", f"size {size} <= 0")
         self.point_size = float(np.float32(size))
@@ -860,12 +911,14 @@ class Context:
 
     @_entry()
     def glBegin(self, mode: int) -> None:
+        """Begin a primitive of ``mode`` (GL_POINTS ... GL_POLYGON); the vertices until glEnd make it (§2.6.1)."""
         if int(mode) not in PRIMITIVE_MODES:
             raise invalid_enum("glBegin", "mode", mode)
         self._batch = Batch(int(mode))
 
     @_entry(inside_begin=True)
     def glEnd(self) -> None:
+        """End the primitive glBegin began: its vertices are lit, assembled, clipped and drawn or fed back (§2.6.1)."""
         if self._batch is None:
             raise invalid_operation("glEnd", "no glBegin")
         batch, self._batch = self._batch, None
@@ -880,10 +933,12 @@ class Context:
 
     @_entry()
     def glEnableClientState(self, array: int) -> None:
+        """Enable client array ``array`` (GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY) for the draws (§2.8)."""
         self._client_state("glEnableClientState", array, True)
 
     @_entry()
     def glDisableClientState(self, array: int) -> None:
+        """Disable client array ``array`` (§2.8)."""
         self._client_state("glDisableClientState", array, False)
 
     def _pointer(self, function: str, array: int, size: int, gl_type: int, stride: int, data: Any,
@@ -905,16 +960,21 @@ class Context:
 
     @_entry()
     def glVertexPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
+        """Point GL_VERTEX_ARRAY at ``pointer``: ``size`` components of ``type`` per element, ``stride`` bytes apart
+        (0: packed); read when a draw executes (§2.8)."""
         self._pointer("glVertexPointer", enums.GL_VERTEX_ARRAY, int(size), type, int(stride), pointer,
                       (2, 3, 4), (enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
     def glNormalPointer(self, type: int, stride: int, pointer: Sequence[float]) -> None:
+        """Point GL_NORMAL_ARRAY at ``pointer``: 3 components of ``type`` an element, ``stride`` bytes apart (§2.8)."""
         self._pointer("glNormalPointer", enums.GL_NORMAL_ARRAY, 3, type, int(stride), pointer, (3,),
                       (enums.GL_BYTE, enums.GL_SHORT, enums.GL_INT, enums.GL_FLOAT, enums.GL_DOUBLE))
 
     @_entry()
     def glColorPointer(self, size: int, type: int, stride: int, pointer: Sequence[float]) -> None:
+        """Point GL_COLOR_ARRAY at ``pointer``: ``size`` components of ``type`` an element, ``stride`` bytes
+        apart (§2.8)."""
         self._pointer("glColorPointer", enums.GL_COLOR_ARRAY, int(size), type, int(stride), pointer,
                       (3, 4), tuple(ARRAY_TYPES))
 
@@ -1026,12 +1086,15 @@ class Context:
 
     @_entry()
     def glDrawArrays(self, mode: int, first: int, count: int) -> None:
+        """Draw a primitive of ``mode`` from elements ``first`` .. ``first + count - 1`` of the enabled arrays
+        (§2.8)."""
         if count < 0:
             raise invalid_value("glDrawArrays", f"count {count} < 0")
         self._draw("glDrawArrays", mode, np.arange(int(first), int(first) + int(count)))
 
     @_entry()
     def glDrawElements(self, mode: int, count: int, type: int, indices: Sequence[int]) -> None:
+        """Draw a primitive of ``mode`` from the elements named by ``count`` ``indices`` of ``type`` (§2.8)."""
         if count < 0:
             raise invalid_value("glDrawElements", f"count {count} < 0")
         if int(type) not in INDEX_TYPES:
@@ -1043,7 +1106,7 @@ class Context:
 
     @_entry()
     def glFeedbackBuffer(self, size: int, type: int) -> np.ndarray:
-        """Returns the float32 buffer (size,) that feedback mode fills: the model's ``buffer``."""
+        """Returns the float32 buffer (size,) that feedback mode fills, with values of ``type`` (§5.3)."""
         if self.render_mode == enums.GL_FEEDBACK:
             raise invalid_operation("glFeedbackBuffer", "called in feedback mode")
         if int(type) not in FEEDBACK_TYPES:
@@ -1055,7 +1118,8 @@ class Context:
 
     @_entry(failed=lambda ctx, mode: 0)
     def glRenderMode(self, mode: int) -> int:
-        """Switch GL_RENDER / GL_FEEDBACK; leaving feedback returns the values written, or -1."""
+        """Switch GL_RENDER / GL_FEEDBACK; leaving feedback returns the values written, or -1 on
+        overflow (§5.3)."""
         mode = int(mode)
         if mode not in (enums.GL_RENDER, enums.GL_FEEDBACK, enums.GL_SELECT):
             raise invalid_enum("glRenderMode", "mode", mode)
@@ -1074,20 +1138,24 @@ class Context:
 
     @_entry()
     def glPassThrough(self, token: float) -> None:
+        """In feedback mode, write GL_PASS_THROUGH_TOKEN and ``token`` to the feedback buffer (§5.3)."""
         if self.render_mode == enums.GL_FEEDBACK and self.feedback is not None:
             self.feedback.pass_through(token)
             self.pipeline.feedback_sources.append(None)
 
     @_entry()
     def glFlush(self) -> None:
+        """Nothing to wait for: the model executes each command when called (§5.5)."""
         pass
 
     @_entry()
     def glFinish(self) -> None:
+        """Nothing to wait for: the model executes each command when called (§5.5)."""
         pass
 
     @_entry()
     def glHint(self, target: int, mode: int) -> None:
+        """Accepted and ignored, as GL may (§5.6); GL_INVALID_ENUM for a ``mode`` not one of the three."""
         if int(mode) not in (enums.GL_FASTEST, enums.GL_NICEST, enums.GL_DONT_CARE):
             raise invalid_enum("glHint", "mode", mode)
 
@@ -1095,36 +1163,43 @@ class Context:
 
     @_entry()
     def glClearColor(self, red: float, green: float, blue: float, alpha: float) -> None:
+        """Set the colour glClear writes, each component clamped to [0, 1] (§4.2.3)."""
         self.clear_color = np.clip(_f32(np.array([red, green, blue, alpha], dtype=np.float64)), 0, 1)
 
     @_entry()
     def glClearDepth(self, depth: float) -> None:
+        """Set the depth glClear writes, clamped to [0, 1] (§4.2.3)."""
         self.clear_depth = float(np.clip(depth, 0.0, 1.0))
 
     @_entry()
     def glDepthFunc(self, func: int) -> None:
+        """Set the depth test's comparison (GL_LESS ...), applied while GL_DEPTH_TEST is on (§4.1.6)."""
         if int(func) not in DEPTH_FUNCS:
             raise invalid_enum("glDepthFunc", "func", func)
         self.depth_func = int(func)
 
     @_entry()
     def glDepthMask(self, flag: int) -> None:
+        """Whether fragments and glClear write the depth buffer (§4.2.2)."""
         self.depth_mask = bool(flag)
 
     # -- per-fragment state, held but not applied (fragment.py) ---------------------------------
 
     @_entry()
     def glScissor(self, x: int, y: int, width: int, height: int) -> None:
+        """Set the scissor box; held and queried, the rasterizer does not apply the test (§4.1.2)."""
         if width < 0 or height < 0:
             raise invalid_value("glScissor", f"negative width or height ({width}, {height})")
         self.scissor_box = np.array([int(x), int(y), int(width), int(height)], dtype=np.int64)
 
     @_entry()
     def glColorMask(self, red: int, green: int, blue: int, alpha: int) -> None:
+        """Which colour components are written; held, and anything but all true leaves pixels unmodelled (§4.2.2)."""
         self.color_mask = np.array([bool(red), bool(green), bool(blue), bool(alpha)])
 
     @_entry()
     def glBlendFunc(self, sfactor: int, dfactor: int) -> None:
+        """Set the blend factors; held and queried, the rasterizer does not blend (§4.1.8)."""
         if int(sfactor) not in SOURCE_FACTORS:
             raise invalid_enum("glBlendFunc", "sfactor", sfactor)
         if int(dfactor) not in DESTINATION_FACTORS:
@@ -1133,18 +1208,21 @@ class Context:
 
     @_entry()
     def glAlphaFunc(self, func: int, ref: float) -> None:
+        """Set the alpha test's comparison and reference (clamped to [0, 1]); held, not applied (§4.1.4)."""
         if int(func) not in DEPTH_FUNCS:
             raise invalid_enum("glAlphaFunc", "func", func)
         self.alpha_func = (int(func), float(np.clip(np.float32(ref), 0.0, 1.0)))   # §4.1.4: clamped
 
     @_entry()
     def glLogicOp(self, opcode: int) -> None:
+        """Set the logic operation; held and queried, not applied (§4.1.10)."""
         if int(opcode) not in LOGIC_OPS:
             raise invalid_enum("glLogicOp", "opcode", opcode)
         self.logic_op = int(opcode)
 
     @_entry()
     def glPolygonOffset(self, factor: float, units: float) -> None:
+        """Set the polygon offset factor and units; held and queried, not applied (§3.5.5)."""
         self.polygon_offset = (float(np.float32(factor)), float(np.float32(units)))
 
     @_entry()
@@ -1161,6 +1239,7 @@ class Context:
 
     @_entry()
     def glClear(self, mask: int) -> None:
+        """Clear the buffers of ``mask`` (colour, depth) to the clear values, the depth mask applying (§4.2.3)."""
         known = enums.GL_COLOR_BUFFER_BIT | enums.GL_DEPTH_BUFFER_BIT | enums.GL_STENCIL_BUFFER_BIT \
             | enums.GL_ACCUM_BUFFER_BIT
         if int(mask) & ~known:
@@ -1176,7 +1255,7 @@ class Context:
 
     @_entry()
     def glReadPixels(self, x: int, y: int, width: int, height: int, format: int, type: int) -> np.ndarray:
-        """The predicted pixels, (height, width, 4) uint8, row 0 at the bottom (GL_RGBA/GL_UNSIGNED_BYTE)."""
+        """The predicted pixels, (height, width, 4) uint8, row 0 at the bottom (GL_RGBA/GL_UNSIGNED_BYTE; §4.3.2)."""
         if int(format) != enums.GL_RGBA or int(type) != enums.GL_UNSIGNED_BYTE:
             raise invalid_enum("glReadPixels", "format/type (the model reads GL_RGBA, GL_UNSIGNED_BYTE)", format)
         if width < 0 or height < 0:
@@ -1242,12 +1321,12 @@ class Context:
 
     @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float32))
     def glGetFloatv(self, pname: int) -> Returned:
-        """``pname``'s value, float32."""
+        """``pname``'s value, float32, as PyOpenGL returns it (§6.1.2)."""
         return returned(self.queries.get("glGetFloatv", int(pname)), np.float32)
 
     @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.float64))
     def glGetDoublev(self, pname: int) -> Returned:
-        """``pname``'s value, float64."""
+        """``pname``'s value, float64, as PyOpenGL returns it (§6.1.2)."""
         return returned(self.queries.get("glGetDoublev", int(pname)), np.float64)
 
     @_entry(failed=lambda ctx, pname: ctx.queries.zeros(pname, np.int32))
