@@ -153,7 +153,9 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     polygons compare as sets of vertices) and check its colour against the model's bound.
 
     alternatives: the known deviations to test the colours against where the spec's colours
-    fail: FLAT_UNSHADED (each vertex reports its own, not the provoking vertex's colour),
+    fail: FLAT_UNSHADED (each vertex of a GL_FLAT primitive reports its own, not the provoking
+    vertex's colour, and one on the view volume's boundary, where clipping makes vertices, any;
+    ``model.flat`` says which primitives are flat: a SMOOTH one is judged as without it),
     PIECE_FACING (a zero-area triangle takes the other face's colours: a piece of a split quad,
     or one kept by culling as a back face and lit as a front one; with FLAT_UNSHADED, each
     vertex that face's own colour), FREE_Z (a polygon's feedback z is free: vertices of polygons
@@ -168,6 +170,8 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # rounding, which the prediction culls), whose vertices are droppable.
     items = [*model.observation.feedback, *model.optional_items]
     records = [r for r in model.vertex_records if r is not None] + model.optional_records
+    # (m,) whether each record's primitive was drawn under GL_FLAT: where the flat alternative applies.
+    flat = np.array([f for r, f in zip(model.vertex_records, model.flat) if r is not None] + model.optional_flat, bool)
     mv, gv = _vertices(items), _vertices(actual.feedback)
     predicted = len(_vertices(model.observation.feedback))
     detail: dict[str, Any] = {"count": int(len(gv)), "model_count": int(predicted), "max_abs_diff": 0.0,
@@ -196,8 +200,10 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # The colours a GL vertex may carry, to tell apart model items at the same positions: its
     # bound, and under the flat alternative also the vertex's own colour.
     nothing = np.full(4, np.nan)
-    own_lo = np.array([nothing if r.unflat_lo is None or not flat_alternative else r.unflat_lo for r in records])
-    own_hi = np.array([nothing if r.unflat_hi is None or not flat_alternative else r.unflat_hi for r in records])
+    own_lo = np.array([nothing if r.unflat_lo is None or not (flat_alternative and f) else r.unflat_lo
+                       for r, f in zip(records, flat)])
+    own_hi = np.array([nothing if r.unflat_hi is None or not (flat_alternative and f) else r.unflat_hi
+                       for r, f in zip(records, flat)])
     match, kind = _match_items(items, actual.feedback, mv, np.fmin(lo, own_lo), np.fmax(hi, own_hi),
                                FREE_Z in alternatives)
     matched = kind == _AT_VERTEX
@@ -218,7 +224,8 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # A vertex GL made by splitting a polygon before clipping it lies inside the model's clipped
     # polygon, its colour inside the range of that polygon's colours (§2.12, §2.14.8).
     range_lo, range_hi = _polygon_color_ranges(items, lo, hi, match, inside)
-    outside_inside = inside & ~flat_alternative & ((got < range_lo - COLOR_SLACK) | (got > range_hi + COLOR_SLACK)).any(axis=1)
+    flat_here = flat_alternative & flat[safe]       # GL vertices the flat alternative may explain
+    outside_inside = inside & ~flat_here & ((got < range_lo - COLOR_SLACK) | (got > range_hi + COLOR_SLACK)).any(axis=1)
     outside = outside_vertex | outside_inside
     # The largest difference at the scene's own vertices, and at vertices that clipping made
     # (whose position, and so colour, depends on the clipping arithmetic and on how GL split).
@@ -233,15 +240,17 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     if outside.any():
         explained: dict[str, np.ndarray] = {}
         if flat_alternative:
+            # Only vertices of GL_FLAT primitives: their own colours, and any colour on the view
+            # volume's boundary, where GL's clipping makes vertices.
             clipped = _on_clip_boundary(gv, model.viewport, model.depth_range)
             explained["each vertex reports its own colour, not the provoking vertex's (and vertices that "
-                      "clipping made carry uninitialised colours)"] = clipped | _colour_fits(
-                          got, [(records[j].unflat_lo, records[j].unflat_hi) for j in safe], missing=True)
+                      "clipping made carry uninitialised colours)"] = flat_here & (clipped | _colour_fits(
+                          got, [(records[j].unflat_lo, records[j].unflat_hi) for j in safe], missing=True))
         if PIECE_FACING in alternatives:
             other_face = _colour_fits(got, [(records[j].opposite_lo, records[j].opposite_hi) for j in safe], missing=False)
             if flat_alternative:     # both deviations at once: the other face's own colour
-                other_face |= _colour_fits(got, [(records[j].opposite_unflat_lo, records[j].opposite_unflat_hi)
-                                                 for j in safe], missing=False)
+                other_face |= flat_here & _colour_fits(
+                    got, [(records[j].opposite_unflat_lo, records[j].opposite_unflat_hi) for j in safe], missing=False)
             explained["a zero-area triangle takes the other face's colours"] = (
                 degenerate_rows(actual.feedback) & other_face)
         if FREE_COLOUR in alternatives:
@@ -255,7 +264,7 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
             return LayerResult("xfail", "; ".join(why for why, fits in explained.items() if np.any(fits & outside)), detail)
         return LayerResult("fail", f"{int(outside.sum())} of {len(gv)} vertex colours outside the model's bound "
                                    f"(largest difference {detail['max_abs_diff']:.3g})", detail)
-    if flat_alternative and _unflat_distinguishable(records):
+    if flat_alternative and _unflat_distinguishable([r for r, f in zip(records, flat) if f]):
         return LayerResult("xpass", "the provoking vertex's colour was reported, as the spec says", detail)
     wide = reasons & ~REASON_UNDEFINED
     if np.any(wide):

@@ -18,6 +18,22 @@ from .observation import FeedbackItem, Observation
 from .replay import PASSES, run_scene
 
 
+class _ShadeNoted(list):  # type: ignore[type-arg]
+    """One of the pipeline's feedback lists (``feedback_sources``, ``optional_feedback``) that
+    notes, as each entry is appended, whether the context then shades GL_FLAT: the shade model
+    its primitive was drawn with (glShadeModel is not allowed between glBegin and glEnd, §2.6.3,
+    so it cannot change within a primitive).  flat: one bool per entry."""
+
+    def __init__(self, ctx: gl.Context) -> None:
+        super().__init__()
+        self.ctx = ctx
+        self.flat: list[bool] = []
+
+    def append(self, entry: Any) -> None:
+        super().append(entry)
+        self.flat.append(self.ctx.shade_model == gl.GL_FLAT)
+
+
 class ModelExecutor:
     """replay.Executor over a fresh ``glfixed_ref.Context`` per pass.
 
@@ -37,6 +53,8 @@ class ModelExecutor:
         self.records: list[VertexRecord | None] = []
         self.optional_items: list[FeedbackItem] = []
         self.optional_records: list[VertexRecord] = []
+        self.flat: list[bool] = []
+        self.optional_flat: list[bool] = []
         self._buffer: np.ndarray | None = None
         self.pixel_lo: np.ndarray | None = None
         self.pixel_hi: np.ndarray | None = None
@@ -66,11 +84,15 @@ class ModelExecutor:
     def begin_feedback(self, size: int) -> None:
         self._buffer = self.ctx.glFeedbackBuffer(size, gl.GL_3D_COLOR)
         self.ctx.glRenderMode(gl.GL_FEEDBACK)
+        pipeline = self.ctx.pipeline
+        pipeline.feedback_sources, pipeline.optional_feedback = _ShadeNoted(self.ctx), _ShadeNoted(self.ctx)
 
     def end_feedback(self) -> tuple[int, np.ndarray]:
         count = int(self.ctx.glRenderMode(gl.GL_RENDER))
         self.records = list(self.ctx.pipeline.feedback_sources)
         optional = self.ctx.pipeline.optional_feedback
+        self.flat = list(self.ctx.pipeline.feedback_sources.flat)
+        self.optional_flat = [flat for (_, _, records), flat in zip(optional, optional.flat) for _ in records]
         self.optional_items = [FeedbackItem("polygon", np.hstack([window, color]).astype(np.float32).astype(np.float64))
                                for window, color, _ in optional]
         self.optional_records = [record for _, _, records in optional for record in records]
@@ -96,6 +118,8 @@ class ModelRun:
     optional_items, optional_records: polygons the prediction culls that GL may return facing
         the other way (``Pipeline.optional_feedback``), and their vertices' records.
     shading: the ``Context.shading`` it ran with.
+    flat, optional_flat: one bool per entry of vertex_records and of optional_records: whether
+        the vertex's primitive was drawn under GL_FLAT (§2.14.7).
     pixel_lo, pixel_hi: (h, w, 4) uint8.  pixel_reasons: (h, w) uint8 flags of raster.py.
     """
 
@@ -110,6 +134,8 @@ class ModelRun:
     optional_items: list[FeedbackItem] = field(default_factory=list)
     optional_records: list[VertexRecord] = field(default_factory=list)
     shading: str = "gouraud"
+    flat: list[bool] = field(default_factory=list)
+    optional_flat: list[bool] = field(default_factory=list)
 
 
 #: The colour bounds of a VertexRecord that a hull widens, in (lo, hi) pairs.
@@ -160,4 +186,5 @@ def run_model(scene: dict[str, Any], passes: Sequence[str] = PASSES, precision: 
     observation = run_scene(executor, scene, passes)
     return ModelRun(observation, executor.records, executor.pixel_lo, executor.pixel_hi,
                     executor.pixel_reasons, executor.unmodelled, executor.viewport, executor.depth_range,
-                    executor.optional_items, executor.optional_records, shading)
+                    executor.optional_items, executor.optional_records, shading, executor.flat,
+                    executor.optional_flat)

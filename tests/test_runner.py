@@ -281,6 +281,28 @@ def test_flat_feedback_deviation_covers_vertices_clipping_made_at_the_far_plane(
 
 
 @pytest.mark.gl
+def test_flat_feedback_deviation_excuses_no_vertex_of_a_smooth_primitive(tmp_path: Path) -> None:
+    """The flat-feedback deviation's trigger is GL_FLAT: a SMOOTH colour-material triangle whose
+    vertices lie on the viewport's border (tests/data/smooth-color-material-border.json) is judged
+    as without it.  §2.14.1 with §2.14.3: ambient 0.2 c (the scene's) + 0 + diffuse 1 · 1 · c, so
+    the first vertex (c = 0.5, 0.25, 0.25) is (0.6, 0.3, 0.3): llvmpipe passes; faulty-offby's
+    diffuse × 1.02 gives 0.61 there, and the flat alternative listed for it does not excuse it."""
+    case = load_scene(ROOT / "tests" / "data" / "smooth-color-material-border.json")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    assert record["layers"]["vertices"]["verdict"] == "pass", record["reason"]
+    scene = decode(case.scene, case.id)
+    model = run_model(scene)
+    assert model.flat == [False, False, False]
+    np.testing.assert_allclose(model.observation.feedback[0].vertices[0, 3:], [0.6, 0.3, 0.3, 1.0], atol=1e-6)
+    with Worker("faulty-offby") as worker:
+        observed = worker.run(scene, ("feedback",)).observation
+    assert observed is not None
+    np.testing.assert_allclose(observed.feedback[0].vertices[0, 3:6], [0.61, 0.305, 0.305], atol=1e-6)
+    assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
+
+
+@pytest.mark.gl
 def test_slivers_llvmpipe_culls_otherwise_than_the_model_pass(tmp_path: Path) -> None:
     """§3.5.1: a polygon's facing is the sign of its window area, which float32 rounding decides
     for a sliver.  In this scene (random scene 23000's, ``--dense``) llvmpipe returns two slivers
