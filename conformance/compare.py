@@ -232,6 +232,10 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     original = ~made_by_clipping[safe] & matched
     detail["max_abs_diff"] = float(diff[original].max()) if original.any() else 0.0
     detail["max_abs_diff_clipped"] = float(diff[~original].max()) if (~original).any() else 0.0
+    # A reason makes the verdict ambiguous only where the bound it widens admits more than one
+    # 8-bit value (§2.14.9's conversion, raster.rgba8_bounds): a black term's 0^0 flags nothing.
+    bytes_lo, bytes_hi = raster.rgba8_bounds(lo, hi, np.float64(0.0))
+    several = (bytes_hi > bytes_lo).any(axis=1)
     reasons = np.where(matched, np.array([r.reasons for r in records])[safe], 0)
     detail["worst"] = _worst_vertices(gv, mv, safe, diff, outside, records, reasons)
     if detail["unmatched"]:
@@ -266,7 +270,7 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
                                    f"(largest difference {detail['max_abs_diff']:.3g})", detail)
     if flat_alternative and _unflat_distinguishable([r for r, f in zip(records, flat) if f]):
         return LayerResult("xpass", "the provoking vertex's colour was reported, as the spec says", detail)
-    wide = reasons & ~REASON_UNDEFINED
+    wide = np.where(several[safe], reasons, 0) & ~REASON_UNDEFINED
     if np.any(wide):
         names = sorted({REASON_NAMES[bit] for bit in REASON_NAMES if np.any(wide & bit)})
         return LayerResult("ambiguous", "; ".join(names), detail)
@@ -539,9 +543,10 @@ def compare_pixels(model: ModelRun, actual: Observation) -> tuple[LayerResult, P
     inside = ((got >= lo) & (got <= hi)).all(axis=2)
     exact = (got == want).all(axis=2)
     reasons = model.pixel_reasons if model.pixel_reasons is not None else np.zeros(inside.shape, np.uint8)
+    wide = (hi > lo).any(axis=2)
     counts = PixelCounts(total=int(inside.size), exact=int(exact.sum()), bounded=int((inside & ~exact).sum()),
-                         outside=int((~inside).sum()), wide=int((hi > lo).any(axis=2).sum()),
-                         wide_by_reason={name: int(np.count_nonzero(reasons & bit))
+                         outside=int((~inside).sum()), wide=int(wide.sum()),
+                         wide_by_reason={name: int(np.count_nonzero((reasons & bit).astype(bool) & wide))
                                          for bit, name in raster.REASON_NAMES.items()})
     detail = asdict(counts)
     if counts.outside:

@@ -21,7 +21,8 @@ from conformance.observation import Observation
 from conformance.runner import RunConfig, run, select
 from conformance.scene import Case, decode, load_scene
 from conformance.worker import Worker
-from glfixed_ref.raster import RASTERIZERS
+from glfixed_ref.evaluate import REASON_ZERO_POW
+from glfixed_ref.raster import RASTERIZERS, color_to_rgba8
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = select(catalogue.all_cases(), ["lambert/*"])[:6]
@@ -300,6 +301,32 @@ def test_flat_feedback_deviation_excuses_no_vertex_of_a_smooth_primitive(tmp_pat
     assert observed is not None
     np.testing.assert_allclose(observed.feedback[0].vertices[0, 3:6], [0.61, 0.305, 0.305], atol=1e-6)
     assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("specular, verdict", [(None, "pass"), ([0.5, 0.5, 0.5, 1.0], "ambiguous")])
+def test_a_reason_is_ambiguous_only_where_its_bound_admits_several_bytes(tmp_path: Path, specular: list | None,
+                                                                        verdict: str) -> None:
+    """Light 0 at direction (1, 0, 0), the normal (1, 0, -1) (not normalised): n.VP = 1 and
+    h = VP + (0, 0, 1) = (1, 0, 1), so n.h = 0 and the power is 0^0 at the default shininess 0
+    (§2.14.1; the spec does not settle it).  Under the default black specular material the term
+    is 0 either way: 0.2 · 0.2 + 0.8 · 1 = 0.84, byte 214 (§2.14.9) and no other, so the vertex
+    layer passes; with a specular material of 0.5 the term is 0 or 0.5 and it is ambiguous."""
+    material = [] if specular is None else [["glMaterialfv", "GL_FRONT", "GL_SPECULAR", specular]]
+    case = Case.of({"name": "zero-power", "size": [8, 8], "tags": ["specular"], "queries": [],
+                    "setup": [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+                              ["glLightfv", "GL_LIGHT0", "GL_POSITION", [1, 0, 0, 0]], *material],
+                    "draw": [["glNormal3f", 1, 0, -1], ["glBegin", "GL_TRIANGLES"], ["glVertex3f", -0.5, -0.5, 0],
+                             ["glVertex3f", 0.5, -0.5, 0], ["glVertex3f", 0, 0.5, 0], ["glEnd"]]}, "scene/zero-power")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    vertices = record["layers"]["vertices"]
+    assert vertices["verdict"] == verdict, vertices["reason"]
+    records = run_model(decode(case.scene, case.id)).vertex_records
+    assert all(r is not None and r.reasons & REASON_ZERO_POW for r in records)
+    if specular is None:
+        assert all(r is not None and np.all(color_to_rgba8(r.lo) == color_to_rgba8(r.hi)) for r in records)
+        assert all(r is not None and color_to_rgba8(r.lo)[0] == 214 for r in records)
 
 
 @pytest.mark.gl
