@@ -97,11 +97,11 @@ def test_vertex_w_frees_rgb_but_not_alpha() -> None:
     assert _verdicts(case, alpha)["vertices"] == "fail"
 
 
-def test_deferred_color_material_is_exact() -> None:
-    """color-material-enable-keeps-material: the scene with glEnable(GL_COLOR_MATERIAL) moved
-    to the next glColor is the deviation; that scene with another light colour fails."""
+def test_kept_material_is_exact() -> None:
+    """color-material-enable-keeps-material: the scene whose glColorMaterial leaves the
+    glMaterial-set diffuse untracked is the deviation; that scene with another light colour fails."""
     case = _case("colormaterial/material-then-enable-smooth")
-    (deferred,) = alternatives.ALTERNATIVES["deferred-color-material"].scenes(case.scene)  # type: ignore[misc]
+    (deferred,) = alternatives.ALTERNATIVES["kept-material"].scenes(case.scene)  # type: ignore[misc]
 
     def as_deferred(scene: dict[str, Any]) -> None:
         scene.update(copy.deepcopy(deferred))

@@ -434,3 +434,74 @@ def test_show_writes_the_prediction_its_bounds_the_drivers_image_and_the_mask(tm
     assert png("lo").shape == png("hi").shape == (6, 8, 4)
     assert np.all(png("actual") == [driver, driver, driver, 255])
     assert np.all(png("mask") == ([230, 0, 0] if outside else [0, 150, 60]))   # MASK_CLASSES: outside, exact
+
+
+_M = ["glMaterialfv", "GL_FRONT_AND_BACK", "GL_DIFFUSE", [0.6, 0, 0, 1]]
+_C, _C2 = ["glColor4f", 0, 0.5, 0, 1], ["glColor4f", 0, 0, 0.5, 1]
+_E, _D = ["glEnable", "GL_COLOR_MATERIAL"], ["glDisable", "GL_COLOR_MATERIAL"]
+
+
+def _mode(mode: str) -> list:
+    return ["glColorMaterial", "GL_FRONT_AND_BACK", mode]
+
+
+# Two points of one colour at one position: compare_vertices leaves one unmatched, so apart.
+_V, _V2 = ["glVertex3f", 0, 0, 0], ["glVertex3f", 0.5, 0, 0]
+_POINT = [["glBegin", "GL_POINTS"], _V, ["glEnd"]]
+#: name: (setup, draw, whether Mesa keeps a glMaterial value there), as probed on llvmpipe.
+_ORDERS: dict[str, tuple[list, list, bool]] = {
+    "m-c-e": ([_M, _C, _E], _POINT, True), "c-m-e": ([_C, _M, _E], _POINT, True),
+    "m-e": ([_M, _E], _POINT, True), "m-e-c": ([_M, _E, _C], _POINT, False),
+    "c-e-m": ([_C, _E, _M], _POINT, False), "e-m-c": ([_E, _M, _C], _POINT, False),
+    "e-c-m": ([_E, _C, _M], _POINT, False), "e-m": ([_E, _M], _POINT, False),
+    "c-e": ([_C, _E], _POINT, False), "m": ([_M], _POINT, False),
+    "m-finish-c-e": ([_M, ["glFinish"], _C, _E], _POINT, True),
+    "m-e-m": ([_M, _E, [*_M[:3], [0.3, 0, 0, 1]]], _POINT, True),
+    "m-c-e-m": ([_M, _C, _E, [*_M[:3], [0.3, 0, 0, 1]]], _POINT, True),
+    "front-m-c-e": ([["glMaterialfv", "GL_FRONT", "GL_DIFFUSE", [0.6, 0, 0, 1]], _C, _E], _POINT, True),
+    "ambient-m-c-e": ([["glMaterialfv", "GL_FRONT_AND_BACK", "GL_AMBIENT", [0, 0, 0.6, 1]], _C, _E], _POINT, True),
+    # glColor after the enable: one that changes the colour tracks, one that repeats it keeps
+    "m-c-e-c": ([_M, _C, _E, _C], _POINT, True), "m-c-e-color3f-same": ([_M, _C, _E, ["glColor3f", 0, 0.5, 0]], _POINT, True),
+    "m-e-white": ([_M, _E, ["glColor4f", 1, 1, 1, 1]], _POINT, True),
+    "m-c-e-c2": ([_M, _C, _E, _C2], _POINT, False), "m-c-e-ub": ([_M, _C, _E, ["glColor4ub", 0, 0, 128, 255]], _POINT, False),
+    # glColor between glBegin and glEnd: tracks from there on, the vertices before it keep
+    "m-c-e-inside-c2": ([_M, _C, _E], [["glBegin", "GL_POINTS"], _V, _C2, _V2, ["glEnd"]], True),
+    "m-c-e-inside-c": ([_M, _C, _E], [["glBegin", "GL_POINTS"], _V, _C, _V2, ["glEnd"]], True),
+    "m-e-inside-c2": ([_M, _E], [["glBegin", "GL_POINTS"], _C2, _V2, ["glEnd"], *_POINT], True),
+    # glDisable and glEnable again
+    "m-c-e-d": ([_M, _C, _E, _D], _POINT, True), "m-c-e-d-c2": ([_M, _C, _E, _D, _C2], _POINT, True),
+    "m-c-e-d-e": ([_M, _C, _E, _D, _E], _POINT, False), "m-e-d-c2-e": ([_M, _E, _D, _C2, _E], _POINT, False),
+    "e-d-m-c-e": ([_E, _D, _M, _C, _E], _POINT, True), "m-c-e-e": ([_M, _C, _E, _E], _POINT, True),
+    # glColorMaterial before and after the enable
+    "diffuse-m-c-e": ([_mode("GL_DIFFUSE"), _M, _C, _E], _POINT, True),
+    "m-c-diffuse-e": ([_M, _C, _mode("GL_DIFFUSE"), _E], _POINT, True),
+    "specular-m-c-e": ([_mode("GL_SPECULAR"), _M, _C, _E], _POINT, False),
+    "ambient-mode-m-c-e": ([_mode("GL_AMBIENT"), _M, _C, _E], _POINT, False),
+    "m-c-e-ambient": ([_M, _C, _E, _mode("GL_AMBIENT")], _POINT, True),
+    "m-c-e-ambient-c2": ([_M, _C, _E, _mode("GL_AMBIENT"), _C2], _POINT, True),
+    "m-c-e-same-mode": ([_M, _C, _E, _mode("GL_AMBIENT_AND_DIFFUSE")], _POINT, True),
+    "m-c-e-diffuse": ([_M, _C, _E, _mode("GL_DIFFUSE")], _POINT, False),
+    "m-c-e-specular-back": ([_M, _C, _E, _mode("GL_SPECULAR"), _mode("GL_AMBIENT_AND_DIFFUSE")], _POINT, False),
+}
+
+
+@pytest.mark.gl
+def test_color_material_keeps_material_in_every_order(tmp_path: Path) -> None:
+    """color-material-enable-keeps-material for each order of glMaterial(GL_DIFFUSE), glColor,
+    glEnable/glDisable(GL_COLOR_MATERIAL) and glColorMaterial (probed on llvmpipe, Mesa 22.3.6):
+    the orders where Mesa keeps the glMaterial value read xfail (the alternative gives Mesa's
+    queries and colours), the others pass: the trigger is exactly as wide as the behaviour.
+    §2.14.3 with light 0's defaults: a tracked colour (0, 0.5, 0) lights to 0.2 · 0.5 + 0.5 = 0.6
+    green; the kept diffuse (0.6, 0, 0) with the tracked ambient to (0.6, 0.1, 0)."""
+    queries = [["glGetMaterialfv", "GL_FRONT", pname] for pname in ("GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR")]
+    light = [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+             ["glLightfv", "GL_LIGHT0", "GL_SPECULAR", [0, 0, 0, 1]]]
+    cases = [Case.of({"name": name, "size": [8, 8], "tags": ["colormaterial"], "queries": queries,
+                      "setup": [*light, *setup], "draw": draw}, f"scene/{name}")
+             for name, (setup, draw, _) in _ORDERS.items()]
+    known = expectations.load("osmesa-llvmpipe")
+    fired = {c.id.split("/")[1] for c in cases if known.matching(c, "queries")}
+    assert fired == {name for name, (_, _, keeps) in _ORDERS.items() if keeps}
+    results = run(cases, RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    verdicts = {r["id"].split("/")[1]: r["verdict"] for r in results["cases"]}
+    assert verdicts == {name: "xfail" if keeps else "pass" for name, (_, _, keeps) in _ORDERS.items()}

@@ -65,7 +65,8 @@ class Deviation:
         """Whether the deviation may show in ``case``: its id matches, or its calls hold the
         deviation's trigger (then the deviation may also not show: a pass stays a pass); and it
         carries every tag of ``tags``."""
-        calls = [*case.scene.get("setup", []), *case.scene.get("draw", [])]
+        # The queries' place between them marked as alternatives._sections marks it.
+        calls = [*case.scene.get("setup", []), ["__draw__"], *case.scene.get("draw", [])]
         triggered = self.when is not None and TRIGGERS[self.when](calls)
         return (self.names(case) or triggered) and set(self.tags) <= set(case.tags)
 
@@ -110,12 +111,13 @@ def sets_current_color(name: str) -> bool:
 
 
 def _color_material_enabled_after_material(calls: Sequence[Sequence[Any]]) -> bool:
-    """glMaterial of a parameter that glColorMaterial's mode tracks, then glColor, then
-    glEnable(GL_COLOR_MATERIAL), and a vertex (or the queries, at the end of the setup) before
-    the next glColor."""
-    def vertex_between(start: int, end: int | None) -> bool:
-        return end is None or any(alternatives.is_vertex(c) for c in calls[start:end])
-    return any(vertex_between(enable, color) for enable, color in alternatives.stale_enables(list(calls)))
+    """A glEnable(GL_COLOR_MATERIAL) after a glMaterial of a parameter glColorMaterial's mode
+    tracks (``alternatives.kept_materials``: given while it was disabled, since its last enable),
+    and a vertex or the queries (the ``["__draw__"]`` marker, or the end) before the kept values
+    stop differing from the spec's."""
+    def seen_between(start: int, end: int | None) -> bool:
+        return end is None or any(alternatives.is_vertex(c) or c[0] == "__draw__" for c in calls[start:end])
+    return any(seen_between(k.enable, k.until) for k in alternatives.kept_materials(list(calls)))
 
 
 def _zero_shininess_attenuated(calls: Sequence[Sequence[Any]]) -> bool:

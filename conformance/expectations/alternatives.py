@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import copy
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
 #: An emission that the clamp of §2.14.8 takes to 1 (and its negative to 0) whatever the other
@@ -186,55 +186,156 @@ def _free_specular(scene: Scene) -> list[Scene]:
     return [_sections(scene, black)]
 
 
-def tracked_by_color_material(call: Sequence[Any], mode: str) -> bool:
-    """Whether a glMaterial call sets a parameter that glColorMaterial's ``mode`` tracks."""
-    pname = call[2]
-    if mode == "GL_AMBIENT_AND_DIFFUSE":
-        return pname in ("GL_AMBIENT", "GL_DIFFUSE", "GL_AMBIENT_AND_DIFFUSE")
-    return pname == mode or (pname == "GL_AMBIENT_AND_DIFFUSE" and mode in ("GL_AMBIENT", "GL_DIFFUSE"))
+#: The material parameters glColorMaterial's mode may name (§2.14.3), as (face, parameter) pairs.
+_TRACKABLE = ("GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR", "GL_EMISSION", "GL_AMBIENT_AND_DIFFUSE")
+Pair = tuple[str, str]
 
 
-def stale_enables(calls: Sequence[Call]) -> list[tuple[int, int | None]]:
-    """(index of a glEnable(GL_COLOR_MATERIAL), index of the next glColor or None) for each enable
-    that follows a glMaterial of a tracked parameter and then a glColor (the
-    color-material-enabled-after-material trigger), each with vertices or the end before that
-    next glColor."""
+def material_pairs(face: Any, pname: Any) -> frozenset[Pair]:
+    """The (face, parameter) pairs a glMaterial or glColorMaterial of ``face``, ``pname`` names
+    (GL_FRONT_AND_BACK both faces, GL_AMBIENT_AND_DIFFUSE both parameters); none for a face or
+    parameter glColorMaterial cannot track."""
+    if face not in _FACES or pname not in _TRACKABLE:
+        return frozenset()
+    names = ("GL_AMBIENT", "GL_DIFFUSE") if pname == "GL_AMBIENT_AND_DIFFUSE" else (pname,)
+    return frozenset((f, p) for f in _FACES[face] for p in names)
+
+
+def color_value(call: Sequence[Any]) -> tuple[float, ...] | None:
+    """The RGBA a glColor call makes current (§2.7: a missing alpha is 1; ub components c/255),
+    or None for a form this does not convert."""
+    name, args = str(call[0]), list(call[1:])
+    if name.endswith("v"):
+        name, args = name[:-1], list(args[0]) if args else []
+    size, kind = name[len("glColor"):len("glColor") + 1], name[len("glColor") + 1:]
+    scale = {"f": 1.0, "d": 1.0, "ub": 255.0}.get(kind)
+    if scale is None or size not in ("3", "4") or len(args) != int(size):
+        return None
+    rgba = [float(a) / scale for a in args]
+    return tuple(rgba + [1.0] * (4 - len(rgba)))
+
+
+@dataclass(frozen=True)
+class KeptMaterial:
+    """One glEnable(GL_COLOR_MATERIAL) at which Mesa keeps glMaterial values (the
+    color-material-enabled-after-material trigger).
+
+    enable: its index in the calls; colour: the current colour there (None: not known).  kept:
+    the (face, parameter) pairs glColorMaterial's mode
+    tracks whose glMaterial was given while GL_COLOR_MATERIAL was disabled, since its last
+    enable: they keep that value where §2.14.3 has them take the current colour.  mode:
+    glColorMaterial's (face, mode) at the enable.  end: the index of the call that ends the
+    keeping, None where nothing does: a glColor between glBegin and glEnd, one outside them
+    that changes the current colour, a glColorMaterial of another (face, mode), which track
+    from that call on (``ends``: "color-inside", "color", "mode"), or glDisable(GL_COLOR_MATERIAL)
+    ("disable").  until: where the kept values stop differing from the spec's: the end, but
+    after a glDisable the next glEnable(GL_COLOR_MATERIAL), and after a glColorMaterial that
+    leaves some kept pair untracked, the next glEnable or glColorMaterial that tracks them all
+    (None: none; they keep the value).
+    """
+
+    enable: int
+    kept: frozenset[Pair]
+    mode: tuple[str, str]
+    colour: tuple[float, ...] | None
+    end: int | None = None
+    ends: str | None = None
+    until: int | None = None
+
+
+def kept_materials(calls: Sequence[Call]) -> list[KeptMaterial]:
+    """Each KeptMaterial of ``calls`` (setup then draw, enum names as strings; a ``["__draw__"]``
+    marker is passed over), in order.  Measured on llvmpipe (Mesa 22.3.6), for
+    every order of glMaterial, glColor, glEnable, glDisable and glColorMaterial."""
     from . import sets_current_color    # imported late: the package imports this module
-    mode, material, colored = "GL_AMBIENT_AND_DIFFUSE", False, False
-    found: list[tuple[int, int | None]] = []
-    armed: int | None = None
+    mode, enabled, inside = ("GL_FRONT_AND_BACK", "GL_AMBIENT_AND_DIFFUSE"), False, False
+    colour: tuple[float, ...] | None = (1.0, 1.0, 1.0, 1.0)
+    pending: frozenset[Pair] = frozenset()
+    found: list[KeptMaterial] = []
+    open_: KeptMaterial | None = None
     for i, call in enumerate(calls):
         name = str(call[0])
-        if name == "glColorMaterial":
-            mode = call[2]
-        elif name.startswith("glMaterial") and tracked_by_color_material(call, mode):
-            material, colored = True, False
+        inside = name == "glBegin" or (inside and name != "glEnd")
+        cap = call[1:2] == ["GL_COLOR_MATERIAL"]
+        if open_ is not None:
+            ends = None
+            if sets_current_color(name) and (inside or color_value(call) is None or color_value(call) != colour):
+                ends = "color-inside" if inside else "color"
+            elif name == "glColorMaterial" and material_pairs(*call[1:3]) and tuple(call[1:3]) != mode:
+                ends = "mode"
+            elif name == "glDisable" and cap:
+                ends = "disable"
+            if ends is not None:
+                kept = open_.kept
+
+                def retracks(later: Sequence[Any]) -> bool:
+                    return (later[0] == "glEnable" and later[1:2] == ["GL_COLOR_MATERIAL"]) or (
+                        ends == "mode" and later[0] == "glColorMaterial" and kept <= material_pairs(*later[1:3]))
+                lasting = ends == "disable" or (ends == "mode" and not kept <= material_pairs(*call[1:3]))
+                until = next((j for j in range(i + 1, len(calls)) if retracks(calls[j])), None) if lasting else i
+                found.append(replace(open_, end=i, ends=ends, until=until))
+                open_ = None
+        if name.startswith("glMaterial") and not enabled:
+            pending |= material_pairs(*call[1:3])
+        elif name == "glColorMaterial" and material_pairs(*call[1:3]):
+            mode = (call[1], call[2])
+        elif name == "glEnable" and cap and not enabled:
+            kept = pending & material_pairs(*mode)
+            if kept:
+                open_ = KeptMaterial(i, kept, mode, colour)
+            enabled, pending = True, frozenset()
+        elif name == "glDisable" and cap:
+            enabled = False
         elif sets_current_color(name):
-            if armed is not None:
-                found.append((armed, i))
-                armed = None
-            colored = material
-        elif name == "glEnable" and call[1:2] == ["GL_COLOR_MATERIAL"] and colored:
-            armed = i
-    if armed is not None:
-        found.append((armed, None))
-    return found
+            colour = color_value(call)
+    return found + ([open_] if open_ is not None else [])
 
 
-def _deferred_enable(scene: Scene) -> list[Scene]:
-    """color-material-enable-keeps-material: the material keeps its glMaterial value until the
-    next glColor, as if glEnable(GL_COLOR_MATERIAL) came just before that glColor."""
-    def defer(calls: list[Call]) -> list[Call]:
-        moves = stale_enables(calls)
+def _kept_material(scene: Scene) -> list[Scene]:
+    """color-material-enable-keeps-material: the scene that does, by §2.14.3's rules, what Mesa
+    does from each such enable (``kept_materials``) to the end of the keeping: the enable waits,
+    and glMaterial gives the pairs the mode tracks but does not keep the current colour (which
+    only the end may change), so the kept pairs keep their glMaterial value; the enable comes back
+    before a glColor that ends it, after a glColorMaterial that does (which then tracks its own
+    pairs), or after the glEnd of a primitive whose glColor does (glMaterial gives every tracked
+    pair each colour from that glColor to glEnd).  A keeping whose colour is not known stays as
+    the spec has it (the case then fails)."""
+    from . import sets_current_color    # imported late: the package imports this module
+    enable = ["glEnable", "GL_COLOR_MATERIAL"]
+
+    def materials(pairs: frozenset[Pair], colour: tuple[float, ...] | None) -> list[Call]:
+        return [] if colour is None else [["glMaterialfv", face, pname, list(colour)] for face, pname in sorted(pairs)]
+
+    def keep(calls: list[Call]) -> list[Call]:
+        windows = {k.enable: k for k in kept_materials(calls) if k.colour is not None}
         out: list[Call] = []
+        active: KeptMaterial | None = None
+        following = False        # from a glColor that ended a keeping inside glBegin to glEnd
         for i, call in enumerate(calls):
-            if any(i == enable for enable, _ in moves):
+            name = str(call[0])
+            if i in windows:
+                active = windows[i]
+                out.extend(materials(material_pairs(*active.mode) - active.kept, active.colour))
                 continue
-            if any(i == color for _, color in moves):
-                out.append(["glEnable", "GL_COLOR_MATERIAL"])
-            out.append(call)
+            if active is None:
+                out.append(call)
+                continue
+            tracked = material_pairs(*active.mode)
+            following = following or (i == active.end and active.ends == "color-inside")
+            if following:
+                out.extend([call, *(materials(tracked, color_value(call)) if sets_current_color(name) else [])])
+                if name == "glEnd":
+                    out.append(enable)
+                    following, active = False, None
+            elif i == active.end:
+                out.extend({"color": [enable, call], "mode": [call, enable]}.get(str(active.ends), [call]))
+                active = None
+            elif not ((name == "glEnable" and call[1:2] == ["GL_COLOR_MATERIAL"])
+                      or (name.startswith("glMaterial") and material_pairs(*call[1:3])
+                          and material_pairs(*call[1:3]) <= tracked)):
+                out.append(call)  # (a repeated enable, and a glMaterial of tracked pairs, do nothing in Mesa)
         return out
-    return [_sections(scene, defer)]
+    return [_sections(scene, keep)]
 
 
 def _back_color_material_faces(i: int, call: Call) -> tuple[str, ...] | None:
@@ -406,7 +507,7 @@ def _shifted_points(scene: Scene) -> list[Scene]:
 ALTERNATIVES: dict[str, Alternative] = {
     "free-w-vertices": Alternative(scenes=_free_w_vertices),
     "free-specular": Alternative(scenes=_free_specular),
-    "deferred-color-material": Alternative(scenes=_deferred_enable),
+    "kept-material": Alternative(scenes=_kept_material),
     "free-back-green-blue": Alternative(scenes=_free_back_green_blue),
     "free-material-in-primitive": Alternative(scenes=_free_material_in_primitive),
     "scalar-form-accepted": Alternative(scenes=_free_after_scalar_form, errors=_scalar_form_errors,
