@@ -182,16 +182,17 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     pass_got = [it.value for it in actual.feedback if it.kind == "pass_through"]
     if pass_want != pass_got:
         return LayerResult("fail", f"pass-through tokens {pass_got}, expected {pass_want}", detail)
-    if any(r.reasons & REASON_UNDEFINED for r in records):
-        # Some vertex has no defined result (NaN input, a nonconvex polygon): GL may return
-        # anything for it, or another number of vertices.
-        return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
+    # (m,) the vertices whose result the spec does not define (a NaN input, a light at the vertex,
+    # a nonconvex polygon): any colour is theirs; every other vertex is judged.
+    undefined = np.array([bool(r.reasons & REASON_UNDEFINED) for r in records], bool)
     if len(mv) == 0 or len(gv) == 0:
+        if undefined.any():
+            return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
         if len(mv) != len(gv):
             return LayerResult("fail", f"{len(gv)} vertices from GL, {len(mv)} expected", detail)
         return LayerResult("pass", "no vertices", detail)
-    lo = np.array([r.lo for r in records])
-    hi = np.array([r.hi for r in records])
+    lo = np.where(undefined[:, None], -np.inf, np.array([r.lo for r in records]))
+    hi = np.where(undefined[:, None], np.inf, np.array([r.hi for r in records]))
     # The prediction inside its own bound (its float32 feedback value within COLOR_SLACK).
     own_outside = ((mv[:, 3:] < lo - COLOR_SLACK) | (mv[:, 3:] > hi + COLOR_SLACK)).any(axis=1)
     if own_outside.any():
@@ -238,6 +239,9 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     several = (bytes_hi > bytes_lo).any(axis=1)
     reasons = np.where(matched, np.array([r.reasons for r in records])[safe], 0)
     detail["worst"] = _worst_vertices(gv, mv, safe, diff, outside, records, reasons)
+    if detail["unmatched"] and undefined.any():
+        # GL may return another number of vertices where some have no defined result.
+        return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
     if detail["unmatched"]:
         return LayerResult("fail", f"{detail['unmatched']} vertices without a counterpart (positions differ "
                                    f"by more than {POSITION_TOLERANCE} px)", detail)
@@ -268,6 +272,9 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
             return LayerResult("xfail", "; ".join(why for why, fits in explained.items() if np.any(fits & outside)), detail)
         return LayerResult("fail", f"{int(outside.sum())} of {len(gv)} vertex colours outside the model's bound "
                                    f"(largest difference {detail['max_abs_diff']:.3g})", detail)
+    if undefined.any():
+        return LayerResult("undefined", f"{int(undefined.sum())} of {len(records)} vertices: "
+                                        f"{REASON_NAMES[REASON_UNDEFINED]} (the others within their bounds)", detail)
     if flat_alternative and _unflat_distinguishable([r for r, f in zip(records, flat) if f]):
         return LayerResult("xpass", "the provoking vertex's colour was reported, as the spec says", detail)
     wide = np.where(several[safe], reasons, 0) & ~REASON_UNDEFINED

@@ -21,7 +21,7 @@ from conformance.observation import Observation
 from conformance.runner import RunConfig, run, select
 from conformance.scene import Case, decode, load_scene
 from conformance.worker import Worker
-from glfixed_ref.evaluate import REASON_ZERO_POW
+from glfixed_ref.evaluate import REASON_UNDEFINED, REASON_ZERO_POW
 from glfixed_ref.raster import RASTERIZERS, color_to_rgba8
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -327,6 +327,39 @@ def test_a_reason_is_ambiguous_only_where_its_bound_admits_several_bytes(tmp_pat
     if specular is None:
         assert all(r is not None and np.all(color_to_rgba8(r.lo) == color_to_rgba8(r.hi)) for r in records)
         assert all(r is not None and color_to_rgba8(r.lo)[0] == 214 for r in records)
+
+
+#: Light 0 at (0, 0, 0.5) (eye coordinates: the modelview is the identity) and two triangles,
+#: the first with a vertex exactly there: §2.14.1 gives that vertex no VP_pli (unit(P_pli - V)
+#: of a zero vector), so its colour is undefined; the five others are defined.
+_AT_LIGHT = {"name": "vertex-at-light", "size": [16, 16], "tags": ["light"], "queries": [],
+             "setup": [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+                       ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0, 0, 0.5, 1]]],
+             "draw": [["glNormal3f", 0, 0, 1], ["glBegin", "GL_TRIANGLES"],
+                      ["glVertex3f", 0, 0, 0.5], ["glVertex3f", 0.5, 0, 0], ["glVertex3f", 0, 0.5, 0],
+                      ["glVertex3f", -0.5, -0.5, 0], ["glVertex3f", -0.2, -0.5, 0], ["glVertex3f", -0.5, -0.2, 0],
+                      ["glEnd"]]}
+
+
+@pytest.mark.gl
+def test_an_undefined_vertex_leaves_the_others_judged(tmp_path: Path) -> None:
+    """One vertex at a positional light is undefined (the layer says so), and the five beside it
+    are still judged: at (-0.5, -0.5, 0), VP = (0.5, 0.5, 0.5) / 0.866 and n.VP = 0.57735, so the
+    colour is 0.2 · 0.2 + 0.8 · 0.57735 = 0.50188 (§2.14.1, the default material and light 0):
+    llvmpipe gives it (the layer is undefined), faulty-offby's diffuse × 1.02 (0.51112) fails."""
+    case = Case.of(_AT_LIGHT, "scene/vertex-at-light")
+    scene = decode(case.scene, case.id)
+    model = run_model(scene)
+    defined = [r for r in model.vertex_records if r is not None and not r.reasons & REASON_UNDEFINED]
+    assert len(defined) == 5
+    np.testing.assert_allclose(model.observation.feedback[1].vertices[0, 3:6], 0.50188, atol=1e-5)
+    verdicts = {}
+    for backend in ("osmesa-llvmpipe", "faulty-offby"):
+        with Worker(backend) as worker:
+            observed = worker.run(scene, ("feedback",)).observation
+        assert observed is not None
+        verdicts[backend] = compare_vertices(model, observed).verdict
+    assert verdicts == {"osmesa-llvmpipe": "undefined", "faulty-offby": "fail"}
 
 
 @pytest.mark.gl
