@@ -101,13 +101,13 @@ def test_kept_material_is_exact() -> None:
     """color-material-enable-keeps-material: the scene whose glColorMaterial leaves the
     glMaterial-set diffuse untracked is the deviation; that scene with another light colour fails."""
     case = _case("colormaterial/material-then-enable-smooth")
-    (deferred,) = alternatives.ALTERNATIVES["kept-material"].scenes(case.scene)  # type: ignore[misc]
+    (kept,) = alternatives.ALTERNATIVES["kept-material"].scenes(case.scene)  # type: ignore[misc]
 
-    def as_deferred(scene: dict[str, Any]) -> None:
-        scene.update(copy.deepcopy(deferred))
-    exact = _verdicts(case, as_deferred)
+    def as_kept(scene: dict[str, Any]) -> None:
+        scene.update(copy.deepcopy(kept))
+    exact = _verdicts(case, as_kept)
     assert exact["vertices"] == exact["pixels"] == exact["queries"] == "xfail"
-    beyond = _verdicts(case, _both(as_deferred, _scale_light("GL_LIGHT0", "GL_DIFFUSE", 0.8)))
+    beyond = _verdicts(case, _both(as_kept, _scale_light("GL_LIGHT0", "GL_DIFFUSE", 0.8)))
     assert beyond["vertices"] == beyond["pixels"] == "fail"
 
 
