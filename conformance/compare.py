@@ -7,8 +7,9 @@
 | vertices | every feedback vertex matched by position; its colour inside the model bound |
 | pixels   | every byte inside the model's per-pixel [lo, hi]                              |
 
-Verdicts, from best to worst: pass, ambiguous (within the rule only because the bound is wide),
-undefined (the spec defines no result: recorded, not judged), xfail (a known deviation, see
+Verdicts, from best to worst: pass, ambiguous (within the rule only because the bound is wide,
+admitting more than one 8-bit value), undefined (the spec defines no result for some vertex:
+recorded, not judged; the others are), xfail (a known deviation, see
 ``expectations.py``), skip, xpass (a known deviation that did not happen), fail, timeout, crash.
 """
 
@@ -235,7 +236,7 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     detail["max_abs_diff_clipped"] = float(diff[~original].max()) if (~original).any() else 0.0
     # A reason makes the verdict ambiguous only where the bound it widens admits more than one
     # 8-bit value (§2.14.9's conversion, raster.rgba8_bounds): a black term's 0^0 flags nothing.
-    bytes_lo, bytes_hi = raster.rgba8_bounds(lo, hi, np.float64(0.0))
+    bytes_lo, bytes_hi = raster.rgba8_bounds(np.nan_to_num(lo, nan=0.0), np.nan_to_num(hi, nan=1.0), np.float64(0.0))
     several = (bytes_hi > bytes_lo).any(axis=1)
     reasons = np.where(matched, np.array([r.reasons for r in records])[safe], 0)
     detail["worst"] = _worst_vertices(gv, mv, safe, diff, outside, records, reasons)
