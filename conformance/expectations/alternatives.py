@@ -221,9 +221,9 @@ class KeptMaterial:
     color-material-enabled-after-material trigger).
 
     enable: its index in the calls; colour: the current colour there (None: not known).  kept:
-    the (face, parameter) pairs glColorMaterial's mode
-    tracks whose glMaterial was given while GL_COLOR_MATERIAL was disabled, since its last
-    enable: they keep that value where §2.14.3 has them take the current colour.  mode:
+    the (face, parameter) pairs glColorMaterial's mode tracks whose glMaterial was given while
+    GL_COLOR_MATERIAL was disabled, since its last enable: they keep that value where §2.14.3
+    has them take the current colour.  mode:
     glColorMaterial's (face, mode) at the enable.  end: the index of the call that ends the
     keeping, None where nothing does: a glColor between glBegin and glEnd, one outside them
     that changes the current colour, a glColorMaterial of another (face, mode), which track
@@ -245,8 +245,8 @@ class KeptMaterial:
 
 def kept_materials(calls: Sequence[Call]) -> list[KeptMaterial]:
     """Each KeptMaterial of ``calls`` (setup then draw, enum names as strings; a ``["__draw__"]``
-    marker is passed over), in order.  Measured on llvmpipe (Mesa 22.3.6), for
-    every order of glMaterial, glColor, glEnable, glDisable and glColorMaterial."""
+    marker is passed over), in order, as measured on llvmpipe (Mesa 22.3.6) for every order of
+    glMaterial, glColor, glEnable, glDisable and glColorMaterial (tests/test_runner.py)."""
     from . import sets_current_color    # imported late: the package imports this module
     mode, enabled, inside = ("GL_FRONT_AND_BACK", "GL_AMBIENT_AND_DIFFUSE"), False, False
     colour: tuple[float, ...] | None = (1.0, 1.0, 1.0, 1.0)
