@@ -236,7 +236,8 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     detail["max_abs_diff_clipped"] = float(diff[~original].max()) if (~original).any() else 0.0
     # A reason makes the verdict ambiguous only where the bound it widens admits more than one
     # 8-bit value (§2.14.9's conversion, raster.rgba8_bounds): a black term's 0^0 flags nothing.
-    bytes_lo, bytes_hi = raster.rgba8_bounds(np.nan_to_num(lo, nan=0.0), np.nan_to_num(hi, nan=1.0), np.float64(0.0))
+    bytes_lo, bytes_hi = raster.rgba8_bounds(np.nan_to_num(np.clip(lo, 0.0, 1.0), nan=0.0),
+                                             np.nan_to_num(np.clip(hi, 0.0, 1.0), nan=1.0), np.float64(0.0))
     several = (bytes_hi > bytes_lo).any(axis=1)
     reasons = np.where(matched, np.array([r.reasons for r in records])[safe], 0)
     detail["worst"] = _worst_vertices(gv, mv, safe, diff, outside, records, reasons)
