@@ -7,8 +7,9 @@
 | vertices | every feedback vertex matched by position; its colour inside the model bound |
 | pixels   | every byte inside the model's per-pixel [lo, hi]                              |
 
-Verdicts, from best to worst: pass, ambiguous (within the rule only because the bound is wide),
-undefined (the spec defines no result: recorded, not judged), xfail (a known deviation, see
+Verdicts, from best to worst: pass, ambiguous (within the rule only because the bound is wide,
+admitting more than one 8-bit value), undefined (the spec defines no result for some vertex:
+recorded, not judged; the others are), xfail (a known deviation, see
 ``expectations.py``), skip, xpass (a known deviation that did not happen), fail, timeout, crash.
 """
 
@@ -153,7 +154,9 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     polygons compare as sets of vertices) and check its colour against the model's bound.
 
     alternatives: the known deviations to test the colours against where the spec's colours
-    fail: FLAT_UNSHADED (each vertex reports its own, not the provoking vertex's colour),
+    fail: FLAT_UNSHADED (each vertex of a GL_FLAT primitive reports its own, not the provoking
+    vertex's colour, and one on the view volume's boundary, where clipping makes vertices, any;
+    ``model.flat`` says which primitives are flat: a SMOOTH one is judged as without it),
     PIECE_FACING (a zero-area triangle takes the other face's colours: a piece of a split quad,
     or one kept by culling as a back face and lit as a front one; with FLAT_UNSHADED, each
     vertex that face's own colour), FREE_Z (a polygon's feedback z is free: vertices of polygons
@@ -168,6 +171,8 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # rounding, which the prediction culls), whose vertices are droppable.
     items = [*model.observation.feedback, *model.optional_items]
     records = [r for r in model.vertex_records if r is not None] + model.optional_records
+    # (m,) whether each record's primitive was drawn under GL_FLAT: where the flat alternative applies.
+    flat = np.array([f for r, f in zip(model.vertex_records, model.flat) if r is not None] + model.optional_flat, bool)
     mv, gv = _vertices(items), _vertices(actual.feedback)
     predicted = len(_vertices(model.observation.feedback))
     detail: dict[str, Any] = {"count": int(len(gv)), "model_count": int(predicted), "max_abs_diff": 0.0,
@@ -178,16 +183,17 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     pass_got = [it.value for it in actual.feedback if it.kind == "pass_through"]
     if pass_want != pass_got:
         return LayerResult("fail", f"pass-through tokens {pass_got}, expected {pass_want}", detail)
-    if any(r.reasons & REASON_UNDEFINED for r in records):
-        # Some vertex has no defined result (NaN input, a nonconvex polygon): GL may return
-        # anything for it, or another number of vertices.
-        return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
+    # (m,) the vertices whose result the spec does not define (a NaN input, a light at the vertex,
+    # a nonconvex polygon): any colour is theirs; every other vertex is judged.
+    undefined = np.array([bool(r.reasons & REASON_UNDEFINED) for r in records], bool)
     if len(mv) == 0 or len(gv) == 0:
+        if undefined.any():
+            return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
         if len(mv) != len(gv):
             return LayerResult("fail", f"{len(gv)} vertices from GL, {len(mv)} expected", detail)
         return LayerResult("pass", "no vertices", detail)
-    lo = np.array([r.lo for r in records])
-    hi = np.array([r.hi for r in records])
+    lo = np.where(undefined[:, None], -np.inf, np.array([r.lo for r in records]))
+    hi = np.where(undefined[:, None], np.inf, np.array([r.hi for r in records]))
     # The prediction inside its own bound (its float32 feedback value within COLOR_SLACK).
     own_outside = ((mv[:, 3:] < lo - COLOR_SLACK) | (mv[:, 3:] > hi + COLOR_SLACK)).any(axis=1)
     if own_outside.any():
@@ -196,8 +202,10 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # The colours a GL vertex may carry, to tell apart model items at the same positions: its
     # bound, and under the flat alternative also the vertex's own colour.
     nothing = np.full(4, np.nan)
-    own_lo = np.array([nothing if r.unflat_lo is None or not flat_alternative else r.unflat_lo for r in records])
-    own_hi = np.array([nothing if r.unflat_hi is None or not flat_alternative else r.unflat_hi for r in records])
+    own_lo = np.array([nothing if r.unflat_lo is None or not (flat_alternative and f) else r.unflat_lo
+                       for r, f in zip(records, flat)])
+    own_hi = np.array([nothing if r.unflat_hi is None or not (flat_alternative and f) else r.unflat_hi
+                       for r, f in zip(records, flat)])
     match, kind = _match_items(items, actual.feedback, mv, np.fmin(lo, own_lo), np.fmax(hi, own_hi),
                                FREE_Z in alternatives)
     matched = kind == _AT_VERTEX
@@ -218,30 +226,41 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
     # A vertex GL made by splitting a polygon before clipping it lies inside the model's clipped
     # polygon, its colour inside the range of that polygon's colours (§2.12, §2.14.8).
     range_lo, range_hi = _polygon_color_ranges(items, lo, hi, match, inside)
-    outside_inside = inside & ~flat_alternative & ((got < range_lo - COLOR_SLACK) | (got > range_hi + COLOR_SLACK)).any(axis=1)
+    flat_here = flat_alternative & flat[safe]       # GL vertices the flat alternative may explain
+    outside_inside = inside & ~flat_here & ((got < range_lo - COLOR_SLACK) | (got > range_hi + COLOR_SLACK)).any(axis=1)
     outside = outside_vertex | outside_inside
     # The largest difference at the scene's own vertices, and at vertices that clipping made
     # (whose position, and so colour, depends on the clipping arithmetic and on how GL split).
     original = ~made_by_clipping[safe] & matched
     detail["max_abs_diff"] = float(diff[original].max()) if original.any() else 0.0
     detail["max_abs_diff_clipped"] = float(diff[~original].max()) if (~original).any() else 0.0
+    # A reason makes the verdict ambiguous only where the bound it widens admits more than one
+    # 8-bit value (§2.14.9's conversion, raster.rgba8_bounds): a black term's 0^0 flags nothing.
+    bytes_lo, bytes_hi = raster.rgba8_bounds(np.nan_to_num(np.clip(lo, 0.0, 1.0), nan=0.0),
+                                             np.nan_to_num(np.clip(hi, 0.0, 1.0), nan=1.0), np.float64(0.0))
+    several = (bytes_hi > bytes_lo).any(axis=1)
     reasons = np.where(matched, np.array([r.reasons for r in records])[safe], 0)
     detail["worst"] = _worst_vertices(gv, mv, safe, diff, outside, records, reasons)
+    if detail["unmatched"] and undefined.any():
+        # GL may return another number of vertices where some have no defined result.
+        return LayerResult("undefined", REASON_NAMES[REASON_UNDEFINED], detail)
     if detail["unmatched"]:
         return LayerResult("fail", f"{detail['unmatched']} vertices without a counterpart (positions differ "
                                    f"by more than {POSITION_TOLERANCE} px)", detail)
     if outside.any():
         explained: dict[str, np.ndarray] = {}
         if flat_alternative:
+            # Only vertices of GL_FLAT primitives: their own colours, and any colour on the view
+            # volume's boundary, where GL's clipping makes vertices.
             clipped = _on_clip_boundary(gv, model.viewport, model.depth_range)
             explained["each vertex reports its own colour, not the provoking vertex's (and vertices that "
-                      "clipping made carry uninitialised colours)"] = clipped | _colour_fits(
-                          got, [(records[j].unflat_lo, records[j].unflat_hi) for j in safe], missing=True)
+                      "clipping made carry uninitialised colours)"] = flat_here & (clipped | _colour_fits(
+                          got, [(records[j].unflat_lo, records[j].unflat_hi) for j in safe], missing=True))
         if PIECE_FACING in alternatives:
             other_face = _colour_fits(got, [(records[j].opposite_lo, records[j].opposite_hi) for j in safe], missing=False)
             if flat_alternative:     # both deviations at once: the other face's own colour
-                other_face |= _colour_fits(got, [(records[j].opposite_unflat_lo, records[j].opposite_unflat_hi)
-                                                 for j in safe], missing=False)
+                other_face |= flat_here & _colour_fits(
+                    got, [(records[j].opposite_unflat_lo, records[j].opposite_unflat_hi) for j in safe], missing=False)
             explained["a zero-area triangle takes the other face's colours"] = (
                 degenerate_rows(actual.feedback) & other_face)
         if FREE_COLOUR in alternatives:
@@ -255,9 +274,12 @@ def compare_vertices(model: ModelRun, actual: Observation, alternatives: Sequenc
             return LayerResult("xfail", "; ".join(why for why, fits in explained.items() if np.any(fits & outside)), detail)
         return LayerResult("fail", f"{int(outside.sum())} of {len(gv)} vertex colours outside the model's bound "
                                    f"(largest difference {detail['max_abs_diff']:.3g})", detail)
-    if flat_alternative and _unflat_distinguishable(records):
+    if undefined.any():
+        return LayerResult("undefined", f"{int(undefined.sum())} of {len(records)} vertices: "
+                                        f"{REASON_NAMES[REASON_UNDEFINED]} (the others within their bounds)", detail)
+    if flat_alternative and _unflat_distinguishable([r for r, f in zip(records, flat) if f]):
         return LayerResult("xpass", "the provoking vertex's colour was reported, as the spec says", detail)
-    wide = reasons & ~REASON_UNDEFINED
+    wide = np.where(several[safe], reasons, 0) & ~REASON_UNDEFINED
     if np.any(wide):
         names = sorted({REASON_NAMES[bit] for bit in REASON_NAMES if np.any(wide & bit)})
         return LayerResult("ambiguous", "; ".join(names), detail)
@@ -530,9 +552,10 @@ def compare_pixels(model: ModelRun, actual: Observation) -> tuple[LayerResult, P
     inside = ((got >= lo) & (got <= hi)).all(axis=2)
     exact = (got == want).all(axis=2)
     reasons = model.pixel_reasons if model.pixel_reasons is not None else np.zeros(inside.shape, np.uint8)
+    wide = (hi > lo).any(axis=2)
     counts = PixelCounts(total=int(inside.size), exact=int(exact.sum()), bounded=int((inside & ~exact).sum()),
-                         outside=int((~inside).sum()), wide=int((hi > lo).any(axis=2).sum()),
-                         wide_by_reason={name: int(np.count_nonzero(reasons & bit))
+                         outside=int((~inside).sum()), wide=int(wide.sum()),
+                         wide_by_reason={name: int(np.count_nonzero((reasons & bit).astype(bool) & wide))
                                          for bit, name in raster.REASON_NAMES.items()})
     detail = asdict(counts)
     if counts.outside:

@@ -37,6 +37,8 @@ class ModelExecutor:
         self.records: list[VertexRecord | None] = []
         self.optional_items: list[FeedbackItem] = []
         self.optional_records: list[VertexRecord] = []
+        self.flat: list[bool] = []
+        self.optional_flat: list[bool] = []
         self._buffer: np.ndarray | None = None
         self.pixel_lo: np.ndarray | None = None
         self.pixel_hi: np.ndarray | None = None
@@ -71,6 +73,8 @@ class ModelExecutor:
         count = int(self.ctx.glRenderMode(gl.GL_RENDER))
         self.records = self.ctx.feedback_records()
         optional = self.ctx.optional_feedback()
+        self.flat = [record is not None and record.flat for record in self.records]
+        self.optional_flat = [record.flat for _, _, records in optional for record in records]
         self.optional_items = [FeedbackItem("polygon", np.hstack([window, color]).astype(np.float32).astype(np.float64))
                                for window, color, _ in optional]
         self.optional_records = [record for _, _, records in optional for record in records]
@@ -96,6 +100,8 @@ class ModelRun:
     optional_items, optional_records: polygons the prediction culls that GL may return facing
         the other way (``Context.optional_feedback``), and their vertices' records.
     shading: the ``Context.shading`` it ran with.
+    flat, optional_flat: one bool per entry of vertex_records and of optional_records: whether
+        the vertex's primitive was drawn under GL_FLAT (§2.14.7).
     pixel_lo, pixel_hi: (h, w, 4) uint8.  pixel_reasons: (h, w) uint8 flags of raster.py.
     """
 
@@ -110,6 +116,8 @@ class ModelRun:
     optional_items: list[FeedbackItem] = field(default_factory=list)
     optional_records: list[VertexRecord] = field(default_factory=list)
     shading: str = "gouraud"
+    flat: list[bool] = field(default_factory=list)
+    optional_flat: list[bool] = field(default_factory=list)
 
 
 #: The colour bounds of a VertexRecord that a hull widens, in (lo, hi) pairs.
@@ -160,4 +168,5 @@ def run_model(scene: dict[str, Any], passes: Sequence[str] = PASSES, precision: 
     observation = run_scene(executor, scene, passes)
     return ModelRun(observation, executor.records, executor.pixel_lo, executor.pixel_hi,
                     executor.pixel_reasons, executor.unmodelled, executor.viewport, executor.depth_range,
-                    executor.optional_items, executor.optional_records, shading)
+                    executor.optional_items, executor.optional_records, shading, executor.flat,
+                    executor.optional_flat)

@@ -150,6 +150,7 @@ class VertexRecord:
     opposite_lo, opposite_hi: (4,) the other face's colour bounds, for a vertex of a polygon lit
         two-sided (None otherwise); opposite_unflat_lo, opposite_unflat_hi: the bounds of its own
         (not flatshaded) colour of that face (None also for a vertex that clipping made).
+    flat: its primitive was drawn under GL_FLAT (§2.14.7).
     """
 
     batch_vertex: int | None
@@ -166,6 +167,7 @@ class VertexRecord:
     opposite_hi: np.ndarray | None = None
     opposite_unflat_lo: np.ndarray | None = None
     opposite_unflat_hi: np.ndarray | None = None
+    flat: bool = False
 
 
 @dataclass(frozen=True)
@@ -620,7 +622,8 @@ class Pipeline:
                                   opposite_unflat_lo=None if own_opposite is None or source is None
                                   else own_opposite[source, 8:12].copy(),
                                   opposite_unflat_hi=None if own_opposite is None or source is None
-                                  else own_opposite[source, 12:16].copy())
+                                  else own_opposite[source, 12:16].copy(),
+                                  flat=ctx.shade_model == enums.GL_FLAT)
             self.records.append(record)
             self.feedback_sources.append(record)
 
@@ -628,8 +631,8 @@ class Pipeline:
         """Keep a polygon the prediction culls but GL may return facing the other way (``use_back``
         the face it then takes): its vertices, droppable, in ``optional_feedback``."""
         face = _face(attrs, use_back)
-        records = [VertexRecord(None, face[k, 8:12].copy(), face[k, 12:16].copy(), 0, lit, droppable=True)
-                   for k in range(len(attrs))]
+        records = [VertexRecord(None, face[k, 8:12].copy(), face[k, 12:16].copy(), 0, lit, droppable=True,
+                                flat=self.ctx.shade_model == enums.GL_FLAT) for k in range(len(attrs))]
         self.optional_feedback.append((window.copy(), face[:, 0:4].copy(), records))
 
     def _split_and_clip(self, whole: np.ndarray, clipped: np.ndarray, window: np.ndarray, use_back: bool,

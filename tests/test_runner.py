@@ -21,7 +21,8 @@ from conformance.observation import Observation
 from conformance.runner import RunConfig, run, select
 from conformance.scene import Case, decode, load_scene
 from conformance.worker import Worker
-from glfixed_ref.raster import RASTERIZERS
+from glfixed_ref.evaluate import REASON_UNDEFINED, REASON_ZERO_POW
+from glfixed_ref.raster import RASTERIZERS, color_to_rgba8
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = select(catalogue.all_cases(), ["lambert/*"])[:6]
@@ -281,6 +282,87 @@ def test_flat_feedback_deviation_covers_vertices_clipping_made_at_the_far_plane(
 
 
 @pytest.mark.gl
+def test_flat_feedback_deviation_excuses_no_vertex_of_a_smooth_primitive(tmp_path: Path) -> None:
+    """The flat-feedback deviation's trigger is GL_FLAT: a SMOOTH colour-material triangle whose
+    vertices lie on the viewport's border (tests/data/smooth-color-material-border.json) is judged
+    as without it.  §2.14.1 with §2.14.3: ambient 0.2 c (the scene's) + 0 + diffuse 1 · 1 · c, so
+    the first vertex (c = 0.5, 0.25, 0.25) is (0.6, 0.3, 0.3): llvmpipe passes; faulty-offby's
+    diffuse × 1.02 gives 0.61 there, and the flat alternative listed for it does not excuse it."""
+    case = load_scene(ROOT / "tests" / "data" / "smooth-color-material-border.json")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    assert record["layers"]["vertices"]["verdict"] == "pass", record["reason"]
+    scene = decode(case.scene, case.id)
+    model = run_model(scene)
+    assert model.flat == [False, False, False]
+    np.testing.assert_allclose(model.observation.feedback[0].vertices[0, 3:], [0.6, 0.3, 0.3, 1.0], atol=1e-6)
+    with Worker("faulty-offby") as worker:
+        observed = worker.run(scene, ("feedback",)).observation
+    assert observed is not None
+    np.testing.assert_allclose(observed.feedback[0].vertices[0, 3:6], [0.61, 0.305, 0.305], atol=1e-6)
+    assert compare_vertices(model, observed, [FLAT_UNSHADED]).verdict == "fail"
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("specular, verdict", [(None, "pass"), ([0.5, 0.5, 0.5, 1.0], "ambiguous")])
+def test_a_reason_is_ambiguous_only_where_its_bound_admits_several_bytes(tmp_path: Path, specular: list | None,
+                                                                        verdict: str) -> None:
+    """Light 0 at direction (1, 0, 0), the normal (1, 0, -1) (not normalised): n.VP = 1 and
+    h = VP + (0, 0, 1) = (1, 0, 1), so n.h = 0 and the power is 0^0 at the default shininess 0
+    (§2.14.1; the spec does not settle it).  Under the default black specular material the term
+    is 0 either way: 0.2 · 0.2 + 0.8 · 1 = 0.84, byte 214 (§2.14.9) and no other, so the vertex
+    layer passes; with a specular material of 0.5 the term is 0 or 0.5 and it is ambiguous."""
+    material = [] if specular is None else [["glMaterialfv", "GL_FRONT", "GL_SPECULAR", specular]]
+    case = Case.of({"name": "zero-power", "size": [8, 8], "tags": ["specular"], "queries": [],
+                    "setup": [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+                              ["glLightfv", "GL_LIGHT0", "GL_POSITION", [1, 0, 0, 0]], *material],
+                    "draw": [["glNormal3f", 1, 0, -1], ["glBegin", "GL_TRIANGLES"], ["glVertex3f", -0.5, -0.5, 0],
+                             ["glVertex3f", 0.5, -0.5, 0], ["glVertex3f", 0, 0.5, 0], ["glEnd"]]}, "scene/zero-power")
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    vertices = record["layers"]["vertices"]
+    assert vertices["verdict"] == verdict, vertices["reason"]
+    records = run_model(decode(case.scene, case.id)).vertex_records
+    assert all(r is not None and r.reasons & REASON_ZERO_POW for r in records)
+    if specular is None:
+        assert all(r is not None and np.all(color_to_rgba8(r.lo) == color_to_rgba8(r.hi)) for r in records)
+        assert all(r is not None and color_to_rgba8(r.lo)[0] == 214 for r in records)
+
+
+#: Light 0 at (0, 0, 0.5) (eye coordinates: the modelview is the identity) and two triangles,
+#: the first with a vertex exactly there: §2.14.1 gives that vertex no VP_pli (unit(P_pli - V)
+#: of a zero vector), so its colour is undefined; the five others are defined.
+_AT_LIGHT = {"name": "vertex-at-light", "size": [16, 16], "tags": ["light"], "queries": [],
+             "setup": [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+                       ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0, 0, 0.5, 1]]],
+             "draw": [["glNormal3f", 0, 0, 1], ["glBegin", "GL_TRIANGLES"],
+                      ["glVertex3f", 0, 0, 0.5], ["glVertex3f", 0.5, 0, 0], ["glVertex3f", 0, 0.5, 0],
+                      ["glVertex3f", -0.5, -0.5, 0], ["glVertex3f", -0.2, -0.5, 0], ["glVertex3f", -0.5, -0.2, 0],
+                      ["glEnd"]]}
+
+
+@pytest.mark.gl
+def test_an_undefined_vertex_leaves_the_others_judged(tmp_path: Path) -> None:
+    """One vertex at a positional light is undefined (the layer says so), and the five beside it
+    are still judged: at (-0.5, -0.5, 0), VP = (0.5, 0.5, 0.5) / 0.866 and n.VP = 0.57735, so the
+    colour is 0.2 · 0.2 + 0.8 · 0.57735 = 0.50188 (§2.14.1, the default material and light 0):
+    llvmpipe gives it (the layer is undefined), faulty-offby's diffuse × 1.02 (0.51112) fails."""
+    case = Case.of(_AT_LIGHT, "scene/vertex-at-light")
+    scene = decode(case.scene, case.id)
+    model = run_model(scene)
+    defined = [r for r in model.vertex_records if r is not None and not r.reasons & REASON_UNDEFINED]
+    assert len(defined) == 5
+    np.testing.assert_allclose(model.observation.feedback[1].vertices[0, 3:6], 0.50188, atol=1e-5)
+    verdicts = {}
+    for backend in ("osmesa-llvmpipe", "faulty-offby"):
+        with Worker(backend) as worker:
+            observed = worker.run(scene, ("feedback",)).observation
+        assert observed is not None
+        verdicts[backend] = compare_vertices(model, observed).verdict
+    assert verdicts == {"osmesa-llvmpipe": "undefined", "faulty-offby": "fail"}
+
+
+@pytest.mark.gl
 def test_slivers_llvmpipe_culls_otherwise_than_the_model_pass(tmp_path: Path) -> None:
     """§3.5.1: a polygon's facing is the sign of its window area, which float32 rounding decides
     for a sliver.  In this scene (random scene 23000's, ``--dense``) llvmpipe returns two slivers
@@ -385,3 +467,74 @@ def test_show_writes_the_prediction_its_bounds_the_drivers_image_and_the_mask(tm
     assert png("lo").shape == png("hi").shape == (6, 8, 4)
     assert np.all(png("actual") == [driver, driver, driver, 255])
     assert np.all(png("mask") == ([230, 0, 0] if outside else [0, 150, 60]))   # MASK_CLASSES: outside, exact
+
+
+_M = ["glMaterialfv", "GL_FRONT_AND_BACK", "GL_DIFFUSE", [0.6, 0, 0, 1]]
+_C, _C2 = ["glColor4f", 0, 0.5, 0, 1], ["glColor4f", 0, 0, 0.5, 1]
+_E, _D = ["glEnable", "GL_COLOR_MATERIAL"], ["glDisable", "GL_COLOR_MATERIAL"]
+
+
+def _mode(mode: str) -> list:
+    return ["glColorMaterial", "GL_FRONT_AND_BACK", mode]
+
+
+# Two points of one colour at one position: compare_vertices leaves one unmatched, so apart.
+_V, _V2 = ["glVertex3f", 0, 0, 0], ["glVertex3f", 0.5, 0, 0]
+_POINT = [["glBegin", "GL_POINTS"], _V, ["glEnd"]]
+#: name: (setup, draw, whether Mesa keeps a glMaterial value there), as probed on llvmpipe.
+_ORDERS: dict[str, tuple[list, list, bool]] = {
+    "m-c-e": ([_M, _C, _E], _POINT, True), "c-m-e": ([_C, _M, _E], _POINT, True),
+    "m-e": ([_M, _E], _POINT, True), "m-e-c": ([_M, _E, _C], _POINT, False),
+    "c-e-m": ([_C, _E, _M], _POINT, False), "e-m-c": ([_E, _M, _C], _POINT, False),
+    "e-c-m": ([_E, _C, _M], _POINT, False), "e-m": ([_E, _M], _POINT, False),
+    "c-e": ([_C, _E], _POINT, False), "m": ([_M], _POINT, False),
+    "m-finish-c-e": ([_M, ["glFinish"], _C, _E], _POINT, True),
+    "m-e-m": ([_M, _E, [*_M[:3], [0.3, 0, 0, 1]]], _POINT, True),
+    "m-c-e-m": ([_M, _C, _E, [*_M[:3], [0.3, 0, 0, 1]]], _POINT, True),
+    "front-m-c-e": ([["glMaterialfv", "GL_FRONT", "GL_DIFFUSE", [0.6, 0, 0, 1]], _C, _E], _POINT, True),
+    "ambient-m-c-e": ([["glMaterialfv", "GL_FRONT_AND_BACK", "GL_AMBIENT", [0, 0, 0.6, 1]], _C, _E], _POINT, True),
+    # glColor after the enable: one that changes the colour tracks, one that repeats it keeps
+    "m-c-e-c": ([_M, _C, _E, _C], _POINT, True), "m-c-e-color3f-same": ([_M, _C, _E, ["glColor3f", 0, 0.5, 0]], _POINT, True),
+    "m-e-white": ([_M, _E, ["glColor4f", 1, 1, 1, 1]], _POINT, True),
+    "m-c-e-c2": ([_M, _C, _E, _C2], _POINT, False), "m-c-e-ub": ([_M, _C, _E, ["glColor4ub", 0, 0, 128, 255]], _POINT, False),
+    # glColor between glBegin and glEnd: tracks from there on, the vertices before it keep
+    "m-c-e-inside-c2": ([_M, _C, _E], [["glBegin", "GL_POINTS"], _V, _C2, _V2, ["glEnd"]], True),
+    "m-c-e-inside-c": ([_M, _C, _E], [["glBegin", "GL_POINTS"], _V, _C, _V2, ["glEnd"]], True),
+    "m-e-inside-c2": ([_M, _E], [["glBegin", "GL_POINTS"], _C2, _V2, ["glEnd"], *_POINT], True),
+    # glDisable and glEnable again
+    "m-c-e-d": ([_M, _C, _E, _D], _POINT, True), "m-c-e-d-c2": ([_M, _C, _E, _D, _C2], _POINT, True),
+    "m-c-e-d-e": ([_M, _C, _E, _D, _E], _POINT, False), "m-e-d-c2-e": ([_M, _E, _D, _C2, _E], _POINT, False),
+    "e-d-m-c-e": ([_E, _D, _M, _C, _E], _POINT, True), "m-c-e-e": ([_M, _C, _E, _E], _POINT, True),
+    # glColorMaterial before and after the enable
+    "diffuse-m-c-e": ([_mode("GL_DIFFUSE"), _M, _C, _E], _POINT, True),
+    "m-c-diffuse-e": ([_M, _C, _mode("GL_DIFFUSE"), _E], _POINT, True),
+    "specular-m-c-e": ([_mode("GL_SPECULAR"), _M, _C, _E], _POINT, False),
+    "ambient-mode-m-c-e": ([_mode("GL_AMBIENT"), _M, _C, _E], _POINT, False),
+    "m-c-e-ambient": ([_M, _C, _E, _mode("GL_AMBIENT")], _POINT, True),
+    "m-c-e-ambient-c2": ([_M, _C, _E, _mode("GL_AMBIENT"), _C2], _POINT, True),
+    "m-c-e-same-mode": ([_M, _C, _E, _mode("GL_AMBIENT_AND_DIFFUSE")], _POINT, True),
+    "m-c-e-diffuse": ([_M, _C, _E, _mode("GL_DIFFUSE")], _POINT, False),
+    "m-c-e-specular-back": ([_M, _C, _E, _mode("GL_SPECULAR"), _mode("GL_AMBIENT_AND_DIFFUSE")], _POINT, False),
+}
+
+
+@pytest.mark.gl
+def test_color_material_keeps_material_in_every_order(tmp_path: Path) -> None:
+    """color-material-enable-keeps-material for each order of glMaterial(GL_DIFFUSE), glColor,
+    glEnable/glDisable(GL_COLOR_MATERIAL) and glColorMaterial (probed on llvmpipe, Mesa 22.3.6):
+    the orders where Mesa keeps the glMaterial value read xfail (the alternative gives Mesa's
+    queries and colours), the others pass: the trigger is exactly as wide as the behaviour.
+    §2.14.3 with light 0's defaults: a tracked colour (0, 0.5, 0) lights to 0.2 · 0.5 + 0.5 = 0.6
+    green; the kept diffuse (0.6, 0, 0) with the tracked ambient to (0.6, 0.1, 0)."""
+    queries = [["glGetMaterialfv", "GL_FRONT", pname] for pname in ("GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR")]
+    light = [["glDisable", "GL_DITHER"], ["glEnable", "GL_LIGHTING"], ["glEnable", "GL_LIGHT0"],
+             ["glLightfv", "GL_LIGHT0", "GL_SPECULAR", [0, 0, 0, 1]]]
+    cases = [Case.of({"name": name, "size": [8, 8], "tags": ["colormaterial"], "queries": queries,
+                      "setup": [*light, *setup], "draw": draw}, f"scene/{name}")
+             for name, (setup, draw, _) in _ORDERS.items()]
+    known = expectations.load("osmesa-llvmpipe")
+    fired = {c.id.split("/")[1] for c in cases if known.matching(c, "queries")}
+    assert fired == {name for name, (_, _, keeps) in _ORDERS.items() if keeps}
+    results = run(cases, RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    verdicts = {r["id"].split("/")[1]: r["verdict"] for r in results["cases"]}
+    assert verdicts == {name: "xfail" if keeps else "pass" for name, (_, _, keeps) in _ORDERS.items()}
