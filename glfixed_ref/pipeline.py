@@ -21,7 +21,7 @@ from . import enums
 from . import matrix as mx
 from .assembly import (Assembled, Primitives, are_convex, area_error, area_errors, assemble, is_convex, is_planar,
                        signed_area, signed_areas)
-from .clip import clip_line, clip_polygon, inside_volume
+from .clip import Widening, clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
 from .raster import (FACING, FLOAT32_ROUNDOFF, MAX_SPLIT_VERTICES, SPLIT, Polygons, RasterPrimitive, fan_triangles,
@@ -261,6 +261,15 @@ def _face(rows: np.ndarray, use_back: bool) -> np.ndarray:
     return rows[:, base:base + FACE_COLUMNS]
 
 
+def _widening(rows: np.ndarray) -> Widening:
+    """What a float32 implementation's clipping may move in vertex rows (n, k) of this layout:
+    each face's primary and secondary bounds, and the clip coordinates' error (``clip.py``)."""
+    faces = (4, 4 + FACE_COLUMNS)
+    intervals = tuple((slice(base + lo, base + lo + 4), slice(base + lo + 4, base + lo + 8))
+                      for base in faces for lo in (8, 16))
+    return intervals, slice(rows.shape[1] - 4, rows.shape[1])
+
+
 def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Colour sum (§3.9): primary + secondary, clamped per fragment by the rasterizer; and its
     bounds.  face: (..., FACE_COLUMNS) one face's colour columns; returns three (..., 4)."""
@@ -468,8 +477,8 @@ class Pipeline:
         clipped = not np.all(inside[idx])
         attrs = whole
         if clipped:
-            attrs = clip_polygon(whole) if prim.kind == "polygon" else (
-                clip_line(whole) if prim.kind == "line" else whole[:0])
+            attrs = clip_polygon(whole, _widening(whole)) if prim.kind == "polygon" else (
+                clip_line(whole, _widening(whole)) if prim.kind == "line" else whole[:0])
             if len(attrs) == 0:
                 return []
         window = self.window(attrs[:, CLIP])
@@ -650,9 +659,10 @@ class Pipeline:
         """
         n = len(whole)
         fan = fan_triangles(n)
-        pieces = [(clip_polygon(whole[list(t)]), False) for t in fan]
+        pieces = [(clip_polygon(whole[list(t)], _widening(whole)), False) for t in fan]
         if n <= MAX_SPLIT_VERTICES:
-            pieces += [(clip_polygon(whole[list(t)]), True) for t in itertools.combinations(range(n), 3) if t not in fan]
+            pieces += [(clip_polygon(whole[list(t)], _widening(whole)), True)
+                       for t in itertools.combinations(range(n), 3) if t not in fan]
         else:                                   # C(n, 3) pieces: the whole range instead
             clipped = _widened_to_range(clipped, whole)
         prims = [self._raster_primitive("polygon", attrs, self.window(attrs[:, CLIP]), use_back, False, plan, bound_only,

@@ -844,3 +844,33 @@ def test_a_sloped_line_admits_both_ways_of_taking_t() -> None:
         assert np.all((lo[6, 7, :3] <= byte) & (byte <= hi[6, 7, :3])), t
     major = (centre[0] - a[0]) / d[0]
     assert np.abs(image[6, 7, :3] - np.floor(255 * np.array([1 - major, 0, major]) + 0.5)).max() <= 1
+
+
+def test_a_vertex_clipping_makes_keeps_its_colour_inside_the_bound_under_float32_clipping() -> None:
+    """§2.12, §2.14.8: the colour of a vertex clipping makes is interpolated at t = d_a / (d_a -
+    d_b).  Far from the origin (clip w 3600) a float32 implementation's t, from clip coordinates
+    each within their rounding error, may sit far enough from the model's to move a steep colour
+    past a bound that took t exact (hard/far-geometry-translated-back on llvmpipe).  Every
+    float32 evaluation of the cut, its inputs moved within the stated errors, stays inside the
+    widened bound, and some fall outside the unwidened one."""
+    from glfixed_ref.clip import clip_line
+
+    u = 2.0**-24
+    a = np.array([3000.0, 0.0, 0.0, 3600.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    b = np.array([4200.0, 0.0, 0.0, 3600.5, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0])
+    for row in (a, b):
+        row[6:10] = 8 * u * np.abs(row[:4])                       # the clip coordinates' error
+    widening = (((slice(4, 5), slice(5, 6)),), slice(6, 10))
+    exact = clip_line(np.stack([a, b]))[1]
+    widened = clip_line(np.stack([a, b]), widening)[1]
+    rng = np.random.default_rng(3)
+    colours = []
+    for _ in range(2000):
+        xa, wa, xb, wb = (np.float32(v + rng.uniform(-1, 1) * e)
+                          for v, e in ((a[0], a[6]), (a[3], a[9]), (b[0], b[6]), (b[3], b[9])))
+        da, db = wa - xa, wb - xb
+        t = da / (da - db)                                        # float32 throughout
+        colours.append(float(np.float32(0.0) + t * np.float32(1.0)))
+    colours = np.array(colours)
+    assert np.all((widened[4] <= colours) & (colours <= widened[5]))
+    assert np.any((colours < exact[4]) | (colours > exact[5]))
