@@ -245,6 +245,10 @@ def test_a_back_material_between_begin_and_end_is_mesas_known_deviation(face: st
     ([["glBlendFunc", "GL_SRC_ALPHA_SATURATE", "GL_ONE"]], None),
     ([["glEnable", "GL_POLYGON_OFFSET_FILL"], ["glPolygonOffset", 1.0, 1.0]], "polygon-offset-enabled"),
     ([["glPolygonOffset", 1.0, 1.0]], None),
+    ([["glEnable", "GL_NORMAL_ARRAY"]], "client-array-cap"),
+    ([["glDisable", 0x8078]], "client-array-cap"),
+    ([["glEnable", "GL_FOG_COORDINATE_ARRAY"]], "client-array-cap"),
+    ([["glEnableClientState", "GL_NORMAL_ARRAY"], ["glDisableClientState", "GL_COLOR_ARRAY"]], None),
 ])
 def test_each_trigger_reads_its_calls(setup: list, trigger: str | list[str] | None) -> None:
     """Each trigger of ``expectations.TRIGGERS`` fires on the calls that reveal its deviation
@@ -538,3 +542,34 @@ def test_color_material_keeps_material_in_every_order(tmp_path: Path) -> None:
     results = run(cases, RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
     verdicts = {r["id"].split("/")[1]: r["verdict"] for r in results["cases"]}
     assert verdicts == {name: "xfail" if keeps else "pass" for name, (_, _, keeps) in _ORDERS.items()}
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("backend", ["osmesa-llvmpipe", "osmesa-softpipe"])
+def test_a_client_array_given_to_glenable_is_mesas_known_deviation(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                                   backend: str) -> None:
+    """glEnable/glDisable(GL_NORMAL_ARRAY) (primitive/normal-array-by-glenable): GL 1.5 gives
+    GL_INVALID_ENUM and leaves the array disabled, so the mesh is lit with the current normal;
+    Mesa 22.3.6 takes them as glEnableClientState/glDisableClientState (probed: no error,
+    glIsEnabled reads 1, the array's normals light it).  With client-array-cap-accepted the case
+    reads xfail in every layer that ran; with its entries dropped the errors, queries and pixels
+    fail.  The model keeps to the spec: glIsEnabled of a client array is allowed there."""
+    (case,) = select(catalogue.all_cases(), ["primitive/normal-array-by-glenable"])
+    model = run_model(decode(case.scene, case.id)).observation
+    assert model.errors[:len(case.scene["setup"])].count(0x0500) == 1 and model.queries == [[0.0], [1.0]]
+    results = run([case], RunConfig(backends=[backend], out=tmp_path / "with", jobs=1))
+    (record,) = results["cases"]
+    layers = record["layers"]
+    assert record["verdict"] == "xfail", record["reason"]
+    assert all(layers[n]["reason"].startswith("known deviation client-array-cap-accepted") for n in ("errors", "queries", "pixels"))
+    load = expectations.load
+
+    def without(name: str) -> expectations.Expectations:
+        known = load(name)
+        known.deviations = [d for d in known.deviations if d.alternative != "client-array-cap-accepted"]
+        return known
+    monkeypatch.setattr(expectations, "load", without)
+    results = run([case], RunConfig(backends=[backend], out=tmp_path / "without", jobs=1))
+    (record,) = results["cases"]
+    assert {n: record["layers"][n]["verdict"] for n in ("errors", "queries", "pixels")} == {
+        "errors": "fail", "queries": "fail", "pixels": "fail"}

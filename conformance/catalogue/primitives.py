@@ -223,10 +223,29 @@ def _unlit_line_case(primitive: str) -> Case:
                 lighting=False, description=f"unlit {primitive} with a colour per vertex")
 
 
+def _client_array_cap_cases() -> list[Case]:
+    """glEnable(GL_NORMAL_ARRAY) in place of glEnableClientState, then glDrawArrays and
+    glDisable(GL_NORMAL_ARRAY): GL_INVALID_ENUM each, the normal array stays disabled and the
+    triangles are lit with the current normal."""
+    def by_cap(call: Call) -> Call:
+        if call[0] in ("glEnableClientState", "glDisableClientState") and call[1] == "GL_NORMAL_ARRAY":
+            return [call[0][:-len("ClientState")], call[1]]
+        return call
+    calls = [by_cap(c) for c in draw(mesh("triangles"), "arrays")]
+    cut = next(i for i, c in enumerate(calls) if c[0] == "glDrawArrays")
+    return [case("primitive", "normal-array-by-glenable", setup=[*CONTEXT, *calls[:cut]],
+                 queries=[["glIsEnabled", "GL_NORMAL_ARRAY"], ["glIsEnabled", "GL_VERTEX_ARRAY"]],
+                 draw=calls[cut:],
+                 description="a mesh's normal array enabled and disabled with glEnable/glDisable: GL 1.5 §2.8 "
+                             "names glEnableClientState for the arrays, glEnable lists none of them "
+                             "(GL_INVALID_ENUM, no effect: §2.5), so the draw takes the current normal")]
+
+
 def cases() -> list[Case]:
     """The primitive family."""
     return [*_cross_cases(), *_vector_form_cases(), *_attribute_form_cases(),
             *(_unlit_line_case(primitive) for primitive in ("lines", "line-strips", "line-loops")),
             *(_point_size_case("primitive", size) for size in (1.0, 2.0, 3.0, 3.6)),
             *(_many_sided_case("primitive", f"polygon-{count}-radius-{radius:g}-flat", count, radius, "flat")
-              for count, radius in _MANY_SIDED)]
+              for count, radius in _MANY_SIDED),
+            *_client_array_cap_cases()]

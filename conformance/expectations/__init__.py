@@ -204,6 +204,11 @@ def _polygon_offset_enabled(calls: Sequence[Sequence[Any]]) -> bool:
     return any(c[0] == "glEnable" and _enum(c[1]) in _POLYGON_OFFSETS for c in calls)
 
 
+def _client_array_cap(calls: Sequence[Sequence[Any]]) -> bool:
+    """glEnable or glDisable of a client array (GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, ...)."""
+    return any(alternatives.client_array_cap(c) for c in calls)
+
+
 #: The calls that trigger a deviation, by the name an expectations entry gives in ``"when"``:
 #: each takes a scene's calls (setup, then draw; enum names as strings) and says whether they
 #: hold the trigger.
@@ -219,6 +224,7 @@ TRIGGERS: dict[str, Callable[[Sequence[Sequence[Any]]], bool]] = {
     "blend-destination-saturate": _blend_destination_saturate,
     "polygon-offset-enabled": _polygon_offset_enabled,
     "lighting-enabled": _lighting_enabled,
+    "client-array-cap": _client_array_cap,
 }
 
 

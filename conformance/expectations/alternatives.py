@@ -504,6 +504,46 @@ def _shifted_points(scene: Scene) -> list[Scene]:
     return scenes
 
 
+#: The client-array capabilities of GL 1.5 (§2.8): glEnableClientState's, not glEnable's.
+CLIENT_ARRAY_CAPS = frozenset({"GL_VERTEX_ARRAY", "GL_NORMAL_ARRAY", "GL_COLOR_ARRAY", "GL_INDEX_ARRAY",
+                               "GL_TEXTURE_COORD_ARRAY", "GL_EDGE_FLAG_ARRAY", "GL_FOG_COORD_ARRAY",
+                               "GL_SECONDARY_COLOR_ARRAY"})
+#: Those the model holds (glfixed_ref.context.CLIENT_ARRAYS); the others feed nothing it draws.
+_MODELLED_ARRAYS = ("GL_VERTEX_ARRAY", "GL_NORMAL_ARRAY", "GL_COLOR_ARRAY")
+
+
+def client_array_cap(call: Sequence[Any]) -> str | None:
+    """The client-array capability a glEnable or glDisable call names (by name or number; the
+    fog coordinate array by either of its names), or None."""
+    from glfixed_ref.enums import BY_NAME
+    if call[0] not in ("glEnable", "glDisable") or len(call) < 2:
+        return None
+    value = BY_NAME.get(call[1], call[1]) if isinstance(call[1], str) else call[1]
+    return next((name for name in sorted(CLIENT_ARRAY_CAPS) if BY_NAME.get(name) == value), None)
+
+
+def _client_array_cap_errors(calls: Sequence[Call]) -> dict[int, int]:
+    """client-array-cap-accepted frees the error of glEnable/glDisable of a client array:
+    GL_NO_ERROR there."""
+    return {i: 0 for i, call in enumerate(calls) if client_array_cap(call)}
+
+
+def _client_array_cap_scenes(scene: Scene) -> list[Scene]:
+    """... and what follows it: the scene with each such call made glEnableClientState or
+    glDisableClientState of that array (Mesa's compatibility context does so), those of arrays
+    the model does not hold left out."""
+    def as_client_state(calls: list[Call]) -> list[Call]:
+        out: list[Call] = []
+        for call in calls:
+            cap = client_array_cap(call)
+            if cap is None:
+                out.append(call)
+            elif cap in _MODELLED_ARRAYS:
+                out.append([f"{call[0]}ClientState", cap])
+        return out
+    return [_sections(scene, as_client_state)]
+
+
 ALTERNATIVES: dict[str, Alternative] = {
     "free-w-vertices": Alternative(scenes=_free_w_vertices),
     "free-specular": Alternative(scenes=_free_specular),
@@ -515,4 +555,5 @@ ALTERNATIVES: dict[str, Alternative] = {
     "blend-saturate-accepted": Alternative(errors=_blend_saturate_errors, queries=_blend_saturate_queries),
     "pop-kept": Alternative(scenes=_pop_kept),
     "shifted-points": Alternative(scenes=_shifted_points),
+    "client-array-cap-accepted": Alternative(scenes=_client_array_cap_scenes, errors=_client_array_cap_errors),
 }
