@@ -58,11 +58,20 @@ CAPS = MODELLED_CAPS | UNMODELLED_CAPS
 
 # Column layout of the per-vertex attribute rows that clipping interpolates.
 CLIP = slice(0, 4)
-# Then for each face (front, back): primary, secondary, primary lo/hi, secondary lo/hi (4 each).
+# Then for each face (front, back) a block of FACE_COLUMNS: its primary and secondary colours and
+# their bounds, 4 columns each, at these places in the block.
+PRIMARY, SECONDARY = slice(0, 4), slice(4, 8)
+PRIMARY_LO, PRIMARY_HI = slice(8, 12), slice(12, 16)
+SECONDARY_LO, SECONDARY_HI = slice(16, 20), slice(20, 24)
+#: Each colour's (lo, hi) columns in a face's block.
+BOUNDS = ((PRIMARY_LO, PRIMARY_HI), (SECONDARY_LO, SECONDARY_HI))
 FACE_COLUMNS = 24
+#: Where the front's and the back's blocks start in a vertex row, and both blocks together.
+FRONT, BACK = 4, 4 + FACE_COLUMNS
+FACES = slice(FRONT, BACK + FACE_COLUMNS)
 # Under per-pixel shading, then the eye position and normal, and each face's material
 # (shading.ATTRIBUTES - 6 columns each), which clipping interpolates like the colours.
-PER_PIXEL = 4 + 2 * FACE_COLUMNS
+PER_PIXEL = FACES.stop
 GEOMETRY = slice(PER_PIXEL, PER_PIXEL + 6)
 MATERIAL_COLUMNS = ATTRIBUTES - 6
 # Last, the rounding error of each clip coordinate (``clip_errors``), which clipping
@@ -220,14 +229,20 @@ def _widened_to_range(attrs: np.ndarray, original: np.ndarray) -> np.ndarray:
     original's rows (n, k): each colour clamped into the original's range, each bound the whole
     range.  What GL splitting before clipping may give at a clipped vertex (§2.12, §2.14.8)."""
     attrs = attrs.copy()
-    for start in range(4, 4 + 2 * FACE_COLUMNS, 4):
-        block = original[:, start:start + 4]
-        attrs[:, start:start + 4] = np.clip(attrs[:, start:start + 4], block.min(axis=0), block.max(axis=0))
-    for face in (4, 4 + FACE_COLUMNS):
-        for lo_col, hi_col in ((face + 8, face + 12), (face + 16, face + 20)):
-            attrs[:, lo_col:lo_col + 4] = original[:, lo_col:lo_col + 4].min(axis=0)
-            attrs[:, hi_col:hi_col + 4] = original[:, hi_col:hi_col + 4].max(axis=0)
+    for face in (FRONT, BACK):
+        for columns in (PRIMARY, SECONDARY, PRIMARY_LO, PRIMARY_HI, SECONDARY_LO, SECONDARY_HI):
+            block = _in_face(columns, face)
+            attrs[:, block] = np.clip(attrs[:, block], original[:, block].min(axis=0), original[:, block].max(axis=0))
+        for lo, hi in BOUNDS:
+            lo, hi = _in_face(lo, face), _in_face(hi, face)
+            attrs[:, lo] = original[:, lo].min(axis=0)
+            attrs[:, hi] = original[:, hi].max(axis=0)
     return attrs
+
+
+def _in_face(columns: slice, face: int) -> slice:
+    """Columns of a face's block (PRIMARY ...) as columns of a vertex row, the block at ``face``."""
+    return slice(face + columns.start, face + columns.stop)
 
 
 def clip_errors(positions: np.ndarray, modelview: np.ndarray, projection: np.ndarray) -> np.ndarray:
@@ -260,24 +275,22 @@ def _face_block(lit: Lit) -> np.ndarray:
 
 def _face(rows: np.ndarray, use_back: bool) -> np.ndarray:
     """(n, FACE_COLUMNS) the front's or the back's colour columns of vertex rows (n, k)."""
-    base = 4 + (FACE_COLUMNS if use_back else 0)
+    base = BACK if use_back else FRONT
     return rows[:, base:base + FACE_COLUMNS]
 
 
 def _widening(rows: np.ndarray) -> Widening:
     """What a float32 implementation's clipping may move in vertex rows (n, k) of this layout:
     each face's primary and secondary bounds, and the clip coordinates' error (``clip.py``)."""
-    faces = (4, 4 + FACE_COLUMNS)
-    intervals = tuple((slice(base + lo, base + lo + 4), slice(base + lo + 4, base + lo + 8))
-                      for base in faces for lo in (8, 16))
+    intervals = tuple((_in_face(lo, face), _in_face(hi, face)) for face in (FRONT, BACK) for lo, hi in BOUNDS)
     return intervals, slice(rows.shape[1] - 4, rows.shape[1])
 
 
 def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Colour sum (§3.9): primary + secondary, clamped per fragment by the rasterizer; and its
     bounds.  face: (..., FACE_COLUMNS) one face's colour columns; returns three (..., 4)."""
-    return (face[..., 0:4] + face[..., 4:8], face[..., 8:12] + face[..., 16:20],
-            face[..., 12:16] + face[..., 20:24])
+    return (face[..., PRIMARY] + face[..., SECONDARY], face[..., PRIMARY_LO] + face[..., SECONDARY_LO],
+            face[..., PRIMARY_HI] + face[..., SECONDARY_HI])
 
 
 def _in_order(batched: Polygons, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]
@@ -452,7 +465,7 @@ class Pipeline:
         colour_from = (np.broadcast_to(prims.provoking[drawn][:, None], corner.shape)
                        if ctx.shade_model == enums.GL_FLAT else corner)
         use_back = (two_sided & (front[drawn] == alternative))[:, None, None]
-        face = np.where(use_back, rows[colour_from, 4 + FACE_COLUMNS:PER_PIXEL], rows[colour_from, 4:4 + FACE_COLUMNS])
+        face = np.where(use_back, rows[colour_from, BACK:BACK + FACE_COLUMNS], rows[colour_from, FRONT:FRONT + FACE_COLUMNS])
         polygons = Polygons(vertex_window[corner], rows[corner, 3], *_colour_sum(face), vertex_moved[corner],
                             split_free=np.full(len(drawn), prims.split_free), bound_only=alternative,
                             optional=ambiguous[drawn] & ~alternative,
@@ -475,7 +488,7 @@ class Pipeline:
         if flat:
             # §2.14.7: every vertex takes the provoking vertex's colours (both faces); per
             # pixel, the material too (it is gl_Color's), but not the position and normal.
-            whole[:, 4:PER_PIXEL] = rows[prim.provoking, 4:PER_PIXEL]
+            whole[:, FACES] = rows[prim.provoking, FACES]
             whole[:, GEOMETRY.stop:CLIP_ERROR.start] = rows[prim.provoking, GEOMETRY.stop:CLIP_ERROR.start]
         clipped = not np.all(inside[idx])
         attrs = whole
@@ -615,9 +628,9 @@ class Pipeline:
         face = _face(attrs, use_back)
         either = use_back if other is None else other      # the face GL may also take
         also = _face(attrs, either)
-        lo, hi = np.minimum(face[:, 8:12], also[:, 8:12]), np.maximum(face[:, 12:16], also[:, 12:16])
+        lo, hi = np.minimum(face[:, PRIMARY_LO], also[:, PRIMARY_LO]), np.maximum(face[:, PRIMARY_HI], also[:, PRIMARY_HI])
         opposite = _face(attrs, not use_back) if two_sided else None
-        ctx.feedback.primitive(prim.kind, window, attrs[:, 3], face[:, 0:4], reset=prim.reset)
+        ctx.feedback.primitive(prim.kind, window, attrs[:, 3], face[:, PRIMARY], reset=prim.reset)
         own_faces, own_either = _face(rows, use_back), _face(rows, either)
         own_opposite = _face(rows, not use_back) if two_sided else None
         for k, source in enumerate(sources):
@@ -625,16 +638,17 @@ class Pipeline:
             unflat: tuple[np.ndarray | None, ...] = (None, None, None)
             if source is not None:      # its own colour (colour, secondary, lo, hi), of either face
                 own, own_other = own_faces[source], own_either[source]
-                unflat = (own[0:4], np.minimum(own[8:12], own_other[8:12]), np.maximum(own[12:16], own_other[12:16]))
+                unflat = (own[PRIMARY], np.minimum(own[PRIMARY_LO], own_other[PRIMARY_LO]),
+                          np.maximum(own[PRIMARY_HI], own_other[PRIMARY_HI]))
             record = VertexRecord(source, lo[k].copy(), hi[k].copy(),
                                   reasons | (0 if convex else REASON_UNDEFINED), lit, source or 0, *unflat,
                                   droppable=droppable,
-                                  opposite_lo=None if opposite is None else opposite[k, 8:12].copy(),
-                                  opposite_hi=None if opposite is None else opposite[k, 12:16].copy(),
+                                  opposite_lo=None if opposite is None else opposite[k, PRIMARY_LO].copy(),
+                                  opposite_hi=None if opposite is None else opposite[k, PRIMARY_HI].copy(),
                                   opposite_unflat_lo=None if own_opposite is None or source is None
-                                  else own_opposite[source, 8:12].copy(),
+                                  else own_opposite[source, PRIMARY_LO].copy(),
                                   opposite_unflat_hi=None if own_opposite is None or source is None
-                                  else own_opposite[source, 12:16].copy(),
+                                  else own_opposite[source, PRIMARY_HI].copy(),
                                   flat=ctx.shade_model == enums.GL_FLAT)
             self.records.append(record)
             self.feedback_sources.append(record)
@@ -643,9 +657,9 @@ class Pipeline:
         """Keep a polygon the prediction culls but GL may return facing the other way (``use_back``
         the face it then takes): its vertices, droppable, in ``optional_feedback``."""
         face = _face(attrs, use_back)
-        records = [VertexRecord(None, face[k, 8:12].copy(), face[k, 12:16].copy(), 0, lit, droppable=True,
+        records = [VertexRecord(None, face[k, PRIMARY_LO].copy(), face[k, PRIMARY_HI].copy(), 0, lit, droppable=True,
                                 flat=self.ctx.shade_model == enums.GL_FLAT) for k in range(len(attrs))]
-        self.optional_feedback.append((window.copy(), face[:, 0:4].copy(), records))
+        self.optional_feedback.append((window.copy(), face[:, PRIMARY].copy(), records))
 
     def _split_and_clip(self, whole: np.ndarray, clipped: np.ndarray, window: np.ndarray, use_back: bool,
                         plan: Plan | None) -> list[RasterPrimitive]:
