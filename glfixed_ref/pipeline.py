@@ -22,15 +22,14 @@ import numpy as np
 
 from . import enums
 from . import matrix as mx
-from .assembly import (Assembled, Primitives, are_convex, area_error, area_errors, assemble, is_convex, is_planar,
-                       signed_area, signed_areas)
+from .assembly import Assembled, Primitives, are_convex, area_errors, assemble, is_convex, is_planar, signed_areas
 from .clip import Widening, clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
 from .raster import (FACING, FLOAT32_ROUNDOFF, MAX_SPLIT_VERTICES, SPLIT, Polygons, RasterPrimitive, fan_triangles,
                      position_error)
 from .shading import ATTRIBUTES, PerPixel, material_columns, shade_fragments
-from .state import GL_MAX_LIGHTS, Material
+from .state import GL_MAX_LIGHTS, MATERIAL_FIELDS, Material
 
 if TYPE_CHECKING:
     from .context import Context
@@ -187,7 +186,7 @@ class Facing:
     """A polygon's facing (§2.14.1) and culling (§3.5.1) as the model computes them.
 
     front: front-facing.  culled: culled so.  ambiguous: the signed area is within rounding of 0
-    (``assembly.area_error``), so an implementation may find it facing the other way;
+    (``assembly.area_errors``), so an implementation may find it facing the other way;
     other_culled: culled that way.
     """
 
@@ -207,20 +206,13 @@ def _material_arrays(materials: Sequence[Material]) -> MaterialArrays:
     )
 
 
-#: The material parameters that each colour material mode tracks (§2.14.3).
-TRACKED_PARAMETERS = {
-    enums.GL_AMBIENT: ("ambient",), enums.GL_DIFFUSE: ("diffuse",), enums.GL_SPECULAR: ("specular",),
-    enums.GL_EMISSION: ("emission",), enums.GL_AMBIENT_AND_DIFFUSE: ("ambient", "diffuse"),
-}
-
-
 def material_rows(material: Material, count: int, colors: np.ndarray | None, mode: int) -> MaterialArrays:
     """``material`` at ``count`` vertices, the parameters that colour material mode ``mode``
     tracks taken from ``colors`` (count, 4) at each vertex (§2.14.3), or none where None."""
     rows = {name: np.broadcast_to(getattr(material, name), (count, 4))
             for name in ("ambient", "diffuse", "specular", "emission")}
     if colors is not None:
-        rows.update({name: colors for name in TRACKED_PARAMETERS[mode]})
+        rows.update({name: colors for name in MATERIAL_FIELDS[mode]})
     return MaterialArrays(**rows, shininess=np.full(count, material.shininess))
 
 
@@ -446,11 +438,7 @@ class Pipeline:
         done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2))
         if n == 4:
             done &= are_convex(window[..., :2])
-        area = signed_areas(window[..., :2])
-        front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
-        slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
-        with np.errstate(invalid="ignore"):
-            ambiguous = np.abs(area) <= area_errors(window[..., :2], slack)
+        front, ambiguous = self._facings(window, moved)
         covers = np.count_nonzero(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1) >= 3
         culled, other_culled = self._culled(front), self._culled(~front)
         predicted = np.flatnonzero(done & covers & ~culled)
@@ -557,14 +545,25 @@ class Pipeline:
         """A polygon's Facing from its window coordinates (n, 3) (§2.14.1's signed area, §3.5.1's
         culling); ``moved`` (n,) px: how far the vertex transform's rounding may move each vertex
         (``window_errors``), snapping and the viewport's rounding coming on top."""
-        ctx = self.ctx
-        area = signed_area(window[:, :2])
-        front = bool(area > 0 if ctx.front_face == enums.GL_CCW else area < 0)
+        fronts, ambiguous = self._facings(window[None], None if moved is None else moved[None])
+        front = bool(fronts[0])
         if moved is None:
             return Facing(front, bool(self._culled(front)))
-        moved = moved + position_error(np.abs(window[:, :2]).max(axis=1), ctx.framebuffer.rasterizer.subpixel_bits)
-        ambiguous = bool(abs(area) <= area_error(window[:, :2], moved))
-        return Facing(front, bool(self._culled(front)), ambiguous, bool(self._culled(not front)))
+        return Facing(front, bool(self._culled(front)), bool(ambiguous[0]), bool(self._culled(not front)))
+
+    def _facings(self, window: np.ndarray, moved: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Polygons' facing from their window coordinates (..., n, 3): front (...) bool by
+        §2.14.1's signed area, and ambiguous (...) where that area is within what rounding and
+        snapping may change (``assembly.area_errors``; ``moved`` (..., n) px as in ``_facing``;
+        None: False)."""
+        ctx = self.ctx
+        area = signed_areas(window[..., :2])
+        front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
+        if moved is None:
+            return front, np.zeros_like(front)
+        slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
+        with np.errstate(invalid="ignore"):
+            return front, np.abs(area) <= area_errors(window[..., :2], slack)
 
     def _culled(self, front: np.ndarray) -> np.ndarray:
         """§3.5.1: whether polygons facing so (front: any shape, bool) are culled (that shape)."""

@@ -39,6 +39,11 @@ LIGHT_SIZES = {**{p: 1 for p in LIGHT_SCALARS}, **{p: 4 for p in LIGHT_COLORS},
 MATERIAL_COLORS = (enums.GL_AMBIENT, enums.GL_DIFFUSE, enums.GL_SPECULAR, enums.GL_EMISSION,
                    enums.GL_AMBIENT_AND_DIFFUSE)
 MATERIAL_SIZES = {**{p: 4 for p in MATERIAL_COLORS}, enums.GL_SHININESS: 1, enums.GL_COLOR_INDEXES: 3}
+#: The Material fields that each vector pname of glMaterial sets (§2.14.2), which are also the
+#: fields a colour material mode tracks (§2.14.3; GL_COLOR_INDEXES is no such mode).
+MATERIAL_FIELDS = {enums.GL_AMBIENT: ("ambient",), enums.GL_DIFFUSE: ("diffuse",), enums.GL_SPECULAR: ("specular",),
+                   enums.GL_EMISSION: ("emission",), enums.GL_AMBIENT_AND_DIFFUSE: ("ambient", "diffuse"),
+                   enums.GL_COLOR_INDEXES: ("color_indexes",)}
 #: Faces that glMaterial accepts, and the ones glGetMaterial accepts.
 MATERIAL_FACES = (enums.GL_FRONT, enums.GL_BACK, enums.GL_FRONT_AND_BACK)
 QUERY_FACES = (enums.GL_FRONT, enums.GL_BACK)
@@ -161,14 +166,9 @@ class Material:
             if not 0.0 <= v[0] <= 128.0:
                 raise invalid_value(function, f"shininess {v[0]} outside [0, 128]")
             return replace(self, shininess=float(v[0]))
-        if pname == enums.GL_AMBIENT_AND_DIFFUSE:
-            return replace(self, ambient=v[:4].copy(), diffuse=v[:4].copy())
-        names = {enums.GL_AMBIENT: "ambient", enums.GL_DIFFUSE: "diffuse",
-                 enums.GL_SPECULAR: "specular", enums.GL_EMISSION: "emission",
-                 enums.GL_COLOR_INDEXES: "color_indexes"}
-        if pname not in names:
+        if pname not in MATERIAL_FIELDS:
             raise invalid_enum(function, "pname", pname)
-        return replace(self, **{names[pname]: v[: MATERIAL_SIZES[pname]].copy()})
+        return replace(self, **{name: v[: MATERIAL_SIZES[pname]].copy() for name in MATERIAL_FIELDS[pname]})
 
 
 @dataclass

@@ -64,7 +64,7 @@ MUTANTS = (
            'return _primitives("polygon", i + [0, 1, 2], i[:, 0])',
            select=("primitive/*",)),
     Mutant("GL_AMBIENT_AND_DIFFUSE dropping the ambient (§2.14.2)", "glfixed_ref/state.py",
-           "return replace(self, ambient=v[:4].copy(), diffuse=v[:4].copy())", "return replace(self, diffuse=v[:4].copy())",
+           'enums.GL_AMBIENT_AND_DIFFUSE: ("ambient", "diffuse"),', 'enums.GL_AMBIENT_AND_DIFFUSE: ("diffuse",),',
            select=("material/*",)),
     Mutant("GL_NORMALIZE ignored (§2.11.3)", "glfixed_ref/matrix.py",
            "    if normalize:\n        with np.errstate", "    if False:\n        with np.errstate",
