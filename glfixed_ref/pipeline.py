@@ -382,16 +382,25 @@ def _face_block(lit: Lit) -> np.ndarray:
                       lit.secondary_lo, lit.secondary_hi])
 
 
+def _uniform(use_back: bool | np.ndarray) -> bool | None:
+    """``use_back`` as one bool where it is one for every row (a bool, or an array all True or
+    all False), None where rows differ."""
+    if not isinstance(use_back, np.ndarray):
+        return bool(use_back)
+    if use_back.all() or not use_back.any():
+        return bool(use_back.all()) if use_back.size else False
+    return None
+
+
 def _face(rows: np.ndarray, use_back: bool | np.ndarray, start: int = 0) -> np.ndarray:
     """(..., FACE_COLUMNS) the front's or the back's colour columns of vertex rows (..., k):
     use_back a bool for all, or (...) bool, one a row; ``start``: the rows' columns begin at
     that column of the layout (FRONT, for the FACES columns alone)."""
-    if isinstance(use_back, np.ndarray) and (use_back.all() or not use_back.any()):
-        use_back = bool(use_back.all()) if use_back.size else False
-    if isinstance(use_back, (bool, np.bool_)):
-        base = (BACK if use_back else FRONT) - start
+    one = _uniform(use_back)
+    if one is not None:
+        base = (BACK if one else FRONT) - start
         return rows[..., base:base + FACE_COLUMNS]
-    return np.where(use_back[..., None], rows[..., BACK - start:BACK - start + FACE_COLUMNS],
+    return np.where(use_back[..., None], rows[..., BACK - start:BACK - start + FACE_COLUMNS],  # type: ignore[index]
                     rows[..., FRONT - start:FRONT - start + FACE_COLUMNS])
 
 
@@ -407,6 +416,20 @@ def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     bounds.  face: (..., FACE_COLUMNS) one face's colour columns; returns three (..., 4)."""
     return (face[..., PRIMARY] + face[..., SECONDARY], face[..., PRIMARY_LO] + face[..., SECONDARY_LO],
             face[..., PRIMARY_HI] + face[..., SECONDARY_HI])
+
+
+def _colour_sums(rows: np.ndarray, use_back: bool | np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``_colour_sum`` of the vertices ``at`` (any shape of indices into rows (N, k)), each of
+    the front's or the back's colours: use_back a bool for all, or a bool array of at's shape.
+    Summed once a vertex, then gathered; returns three (*at.shape, 4)."""
+    one = _uniform(use_back)
+    if one is not None:
+        primary, low, high = _colour_sum(_face(rows, one))
+        return primary[at], low[at], high[at]
+    front, back = _colour_sum(_face(rows, False)), _colour_sum(_face(rows, True))
+    back_rows = np.asarray(use_back)[..., None]
+    primary, low, high = (np.where(back_rows, b[at], f[at]) for f, b in zip(front, back))
+    return primary, low, high
 
 
 def _in_order(batched: Polygons | Points | Lines, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]
@@ -689,7 +712,7 @@ class Pipeline:
         finite = np.isfinite(window).all(axis=1)
         drawn = np.flatnonzero(inside[at] & finite)
         vertex = at[drawn]
-        color, color_lo, color_hi = _colour_sum(_face(rows, False)[vertex])
+        color, color_lo, color_hi = _colour_sums(rows, False, vertex)
         points = Points(window[drawn], color, color_lo, color_hi,
                         self.window_errors(rows[vertex, CLIP], rows[vertex, CLIP_ERROR]), self.ctx.point_size)
         return ~inside[at] | finite, drawn, points
@@ -708,16 +731,17 @@ class Pipeline:
         corner = ends[drawn]
         colour_from = (np.broadcast_to(prims.provoking[drawn][:, None], corner.shape)
                        if self.ctx.shade_model == enums.GL_FLAT else corner)
-        color, color_lo, color_hi = _colour_sum(_face(rows, False)[colour_from])
+        color, color_lo, color_hi = _colour_sums(rows, False, colour_from)
         moved = self.window_errors(rows[corner.reshape(-1), CLIP], rows[corner.reshape(-1), CLIP_ERROR])
         return done, drawn, Lines(window[drawn], rows[corner, 3], color, color_lo, color_hi, moved.reshape(-1, 2))
 
     def _batched(self, faces: _BatchFaces, rows: np.ndarray, split_free: bool) -> Polygons:
         """The Polygons of the primitives ``_batch_faces`` drew (D), flatshaded (§2.14.7), each
         with its face's colours; rows: (N, k) the vertex rows."""
-        face = _face(rows[faces.colour_from, FACES], faces.use_back[:, None], FRONT)
         corner, alternative = faces.corner, faces.alternative
-        return Polygons(faces.window[corner], rows[corner, 3], *_colour_sum(face), faces.moved[corner],
+        use_back = np.broadcast_to(faces.use_back[:, None], corner.shape)
+        return Polygons(faces.window[corner], rows[corner, 3], *_colour_sums(rows, use_back, faces.colour_from),
+                        faces.moved[corner],
                         split_free=np.full(len(corner), split_free), bound_only=alternative,
                         optional=faces.optional,
                         bound_reason=np.where(alternative, FACING, SPLIT).astype(np.uint8))

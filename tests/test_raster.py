@@ -342,12 +342,13 @@ def test_polygon_of_many_vertices_takes_the_convex_combination_bound():
 
 
 
+@pytest.mark.parametrize("bounds", [True, False])
 @pytest.mark.parametrize("profile", ["llvmpipe", "softpipe", "generic"])
-def test_the_coverage_kernel_is_the_numpy_coverage(profile: str) -> None:
-    """The numba engine of the coverage tests (``coverage_kernel``) gives, bitwise, what the
-    numpy path gives: llvmpipe's coverage and the band's maybe, certain and single edge, over
-    random triangles and quads, some with vertices on the 1/256 grid (centres exactly on
-    edges), repeated vertices and slivers, under each profile's snapping."""
+def test_the_coverage_kernel_is_the_numpy_coverage(profile: str, bounds: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of the coverage tests (``coverage_kernel``) gives, bitwise, the cells the
+    numpy path gives: llvmpipe's coverage and the band's certain and single edge, over random
+    triangles and quads, some with vertices on the 1/256 grid (centres exactly on edges),
+    repeated vertices and slivers, under each profile's snapping, with and without bounds."""
     pytest.importorskip("numba")
     rng = np.random.default_rng(7)
     rasterizer = RASTERIZERS[profile]
@@ -359,14 +360,51 @@ def test_the_coverage_kernel_is_the_numpy_coverage(profile: str) -> None:
         if n == 4:        # convex quads: the triangles' hull order would not be convex; take a rectangle's
             x[:, 2], y[:, 2] = x[:, 1], y[:, 0]
         moved = rng.uniform(0, 1e-3, (300, n)) * (rng.random((300, 1)) < 0.3)
-        ox, oy = np.floor(x.min(axis=1) - 1).astype(np.int64), np.floor(y.min(axis=1) - 1).astype(np.int64)
-        size = 32
-        px = ox[:, None, None] + np.arange(size)[None, None, :] + np.zeros((1, size, 1), np.int64)
-        py = oy[:, None, None] + np.arange(size)[None, :, None] + np.zeros((1, 1, size), np.int64)
-        covered = coverage.covered_by_rasterizer(rasterizer, x, y, px, py)
-        edges = np.arange(n), (np.arange(n) + 1) % n
-        band = coverage.coverage_band(rasterizer, x[:, None, None], y[:, None, None], moved[:, None, None], px + 0.5, py + 0.5, *edges)
-        kernel = coverage.compiled_coverage(rasterizer, x, y, moved, ox, oy, size, size)
-        for numpy_answer, kernel_answer in zip((covered, *band), kernel):
-            assert np.array_equal(numpy_answer, kernel_answer)
-        assert covered.any() and band[0].any() and not band[1].all()
+        moved[:5] = 2.0                                                                # a margin of 2.5 px and more
+        kernel = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)        # some cut by the buffer
+        monkeypatch.setattr(coverage, "numba_imports", lambda: False)
+        numpy_cells = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)
+        monkeypatch.undo()
+        for numpy_answer, kernel_answer in zip(numpy_cells, kernel):
+            assert numpy_answer.dtype == kernel_answer.dtype and np.array_equal(numpy_answer, kernel_answer)
+        _, _, _, covered, certain, single = kernel
+        assert covered.any() and (covered != certain).any() == bounds and (single >= 0).any() == bounds
+
+
+@pytest.mark.parametrize("bounds", [True, False])
+@pytest.mark.parametrize("profile", ["llvmpipe", "softpipe", "generic"])
+def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bounds: bool,
+                                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of interpolation (``interpolation_kernel``) gives, bitwise, every value
+    the numpy path gives (colour, bounds, reasons, depths) for random fragments of triangles and
+    of split-free quads (every candidate triangle), perspective (w from 0.2 to 5), with
+    constant channels, vertex bounds, moved vertices, degenerate triangles and centres outside."""
+    pytest.importorskip("numba")
+    from glfixed_ref.raster import interpolation
+    from glfixed_ref.raster.primitives import candidate_triangles
+    from glfixed_ref.raster.profiles import Target
+
+    rng = np.random.default_rng(11)
+    target = Target(32, 32, RASTERIZERS[profile], bounds)
+    count = 400
+    for n, split_free in ((3, False), (4, True), (4, False)):
+        x, y = rng.uniform(0, 24, (count, n)), rng.uniform(0, 24, (count, n))
+        x[:40], y[:40] = np.round(x[:40] * 2) / 2, np.round(y[:40] * 2) / 2          # on the grid
+        x[40:60, 1], y[40:60, 1] = x[40:60, 0], y[40:60, 0]                          # degenerate
+        z, w = rng.uniform(0, 1, (count, n)), rng.uniform(0.2, 5, (count, n))
+        moved = rng.uniform(0, 1e-3, (count, n)) * (rng.random((count, 1)) < 0.3)
+        best = rng.uniform(0, 1, (count, n, 4))
+        best[:100, :, 3] = 1.0                                                        # a constant channel
+        spread = rng.uniform(0, 0.05, (count, n, 4)) * (rng.random((count, 1, 1)) < 0.5)
+        color = np.stack([best, np.clip(best - spread, 0, 1), np.clip(best + spread, 0, 1)], axis=1)
+        cx, cy = np.floor(x.mean(axis=1) + rng.uniform(-3, 3, count)) + 0.5, np.floor(y.mean(axis=1)) + 0.5
+        triples, fan = candidate_triangles(n, split_free and bounds)
+        args = (target, x, y, z, w, moved, color, triples, fan, cx, cy)
+        kernel = interpolation.interpolate(*args)
+        monkeypatch.setattr(interpolation, "numba_imports", lambda: False)
+        numpy_answer = interpolation.interpolate(*args)
+        monkeypatch.undo()
+        for name, value in numpy_answer.items():
+            assert value.dtype == kernel[name].dtype and np.array_equal(value, kernel[name]), name
+        reasons = numpy_answer["reasons"]
+        assert (reasons & VERTEX).any() and (reasons & SPLIT).any() == (n > 3 and bounds)

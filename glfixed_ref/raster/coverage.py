@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..tiers import numba_imports
 from .profiles import Rasterizer
 from .rounding import position_error, snap_to_subpixel, snapped_positions
 
@@ -23,17 +24,58 @@ def fill_rule(edge: np.ndarray, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
 
 
 
-def compiled_coverage(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: np.ndarray, ox: np.ndarray, oy: np.ndarray,
-                       height: int, width: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``covered_by_rasterizer`` and ``coverage_band`` of polygons x, y (P, n) over their boxes
-    of height x width pixels from (ox, oy) (P,), by the numba engine (``coverage_kernel``),
-    bitwise the same: (covered, maybe, certain, single), each (P, H, W)."""
-    from . import coverage_kernel
+def polygon_cells(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: np.ndarray, width: int, height: int,
+                  bounds: bool) -> tuple[np.ndarray, ...]:
+    """The pixels of a width x height buffer whose centres ``covered_by_rasterizer`` says convex
+    polygons x, y (P, n) cover or, with ``bounds``, ``coverage_band`` says some rasterizer may
+    cover; moved (P, n) the vertices' ``RasterPrimitive.position_error``.
 
-    sx, sy, _ = snapped_counter_clockwise(rasterizer, x, y)
+    Each polygon's centres are tested over its bounding box widened by a margin of
+    ``max(1, r + 1/2)`` px, r the farthest any of its vertices may sit from its exact position
+    (``band_vertices``): the polygon some rasterizer draws has its vertices there, so it lies in
+    the box widened by r, and every centre that far is tested (the band's edge tests alone reach
+    further near a sharp vertex, docs/BOUNDS.md, "Coverage").  Returns polygon, x, y (F,) int64
+    in (polygon, y, x) order, covered and certain (F,) bool and single (F,) int64
+    (``coverage_band``'s); without ``bounds`` certain is covered and single -1.  The numba
+    engine (``coverage_kernel``) where numba imports, bitwise the numpy one.
+    """
     band_x, band_y, error, sign = band_vertices(rasterizer, x, y, moved)
-    return coverage_kernel.run(sx, sy, rasterizer.subpixel_bits, band_x, band_y, x, y, error, sign, ox, oy,
-                               height, width)
+    reach = np.maximum(np.abs(band_x - x), np.abs(band_y - y)) + error
+    margin = np.maximum(1.0, reach.max(axis=1) + 0.5)[:, None]                              # (P, 1)
+    xy = np.stack([x, y], axis=-1)                                                           # (P, n, 2)
+    first = np.maximum(np.floor(xy.min(axis=1) - margin).astype(np.int64), 0)               # (P, 2)
+    last = np.minimum(np.floor(xy.max(axis=1) + margin).astype(np.int64), [width - 1, height - 1])
+    if numba_imports():
+        from . import coverage_kernel
+
+        sx, sy, _ = snapped_counter_clockwise(rasterizer, x, y)
+        return coverage_kernel.run(sx, sy, rasterizer.subpixel_bits, band_x, band_y, x, y, error, sign,
+                                   first[:, 0], first[:, 1], last[:, 0], last[:, 1], bounds)
+    # The numpy engine: (P, H, W) arrays for the polygons of each box size (a power of two).
+    size = np.maximum(4, 2 ** np.ceil(np.log2(np.maximum(last - first + 1, 1).max(axis=1))).astype(np.int64))
+    parts = [_cells_of(rasterizer, x[rows], y[rows], moved[rows], first[rows], last[rows], int(side), bounds, rows)
+             for side in np.unique(size) for rows in [np.flatnonzero(size == side)]]
+    cells = [np.concatenate(arrays) for arrays in zip(*parts)]
+    order = np.argsort(cells[0], kind="stable")
+    return tuple(a[order] for a in cells)
+
+
+def _cells_of(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: np.ndarray, first: np.ndarray,
+              last: np.ndarray, side: int, bounds: bool, rows: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``polygon_cells`` of polygons ``rows`` whose cells fit in a square of ``side`` px, by
+    numpy over (P, side, side)."""
+    px = first[:, 0, None, None] + np.arange(side)[None, None, :] + np.zeros((1, side, 1), np.int64)  # (P, H, W)
+    py = first[:, 1, None, None] + np.arange(side)[None, :, None] + np.zeros((1, 1, side), np.int64)
+    in_range = (px <= last[:, 0, None, None]) & (py <= last[:, 1, None, None])
+    covered = covered_by_rasterizer(rasterizer, x, y, px, py)
+    if bounds:
+        edges = np.arange(x.shape[1]), (np.arange(x.shape[1]) + 1) % x.shape[1]
+        maybe, certain, single = coverage_band(rasterizer, x[:, None, None], y[:, None, None], moved[:, None, None],
+                                               px + 0.5, py + 0.5, *edges)
+    else:
+        maybe, certain, single = covered, covered, np.full(covered.shape, -1)
+    p, r, c = np.nonzero(in_range & (maybe | covered))
+    return rows[p], px[p, r, c], py[p, r, c], covered[p, r, c], certain[p, r, c], single[p, r, c]
 
 
 def snapped_counter_clockwise(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

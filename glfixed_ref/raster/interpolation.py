@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..tiers import numba_imports
 from .coverage import coverage_band
 from .depth import DEPTH_MAX
 from .fragments import SPLIT, TIE, VERTEX
@@ -41,50 +42,23 @@ def interpolate(
     Returns (F,) arrays: color, lo, hi (F, 4) uint8, reasons uint8, depth (predicted counts),
     depth_lo, depth_hi, depth_err (counts).
     """
-    tx, ty, tz, tw, tm = (np.take(v, triples, axis=1) for v in (x, y, z, clip_w, moved))  # (F, T, 3)
-    tc = np.take(color, triples, axis=2)  # (F, 3, T, 3, 4)
-    ccx, ccy = cx[:, None], cy[:, None]  # (F, 1)
-    area = (tx[..., 1] - tx[..., 0]) * (ty[..., 2] - ty[..., 0]) - (tx[..., 2] - tx[..., 0]) * (ty[..., 1] - ty[..., 0])
-    nondegenerate = area != 0  # (F, T)
-    safe_area = np.where(nondegenerate, area, 1.0)
-    # lam[i]: twice the signed area of (p, v_{i+1}, v_{i+2}) over twice the triangle's.
-    lam = np.stack(
-        [
-            ((tx[..., j] - ccx) * (ty[..., k] - ccy) - (tx[..., k] - ccx) * (ty[..., j] - ccy)) / safe_area
-            for j, k in ((1, 2), (2, 0), (0, 1))
-        ],
-        axis=-1,
-    )  # (F, T, 3)
-    lam = np.where(nondegenerate[..., None], lam, 0.0)
-    maybe = (coverage_band(target.rasterizer, tx, ty, tm, ccx, ccy, np.array([1, 2, 0]), np.array([2, 0, 1]))[0]
-             if target.bounds else np.zeros(tx.shape[:2], bool))
-    # signed distance (px) of the centre inside each edge; the edge opposite v_i is v_{i+1} v_{i+2}
-    opposite = np.hypot(np.roll(tx, -1, axis=-1) - np.roll(tx, -2, axis=-1), np.roll(ty, -1, axis=-1) - np.roll(ty, -2, axis=-1))
-    distance = np.min(lam * np.abs(area)[..., None] / np.where(opposite > 0, opposite, 1.0), axis=-1)
-    distance = np.where(nondegenerate, distance, -np.inf)
-    rows = np.arange(len(cx))
-    best = np.argmax(np.where(fan, distance, -np.inf), axis=1)  # (F,) the fan triangle holding the centre
-    accepted = (maybe & nondegenerate) | (np.arange(len(triples)) == best[:, None])  # (F, T)
+    if shading is None and numba_imports():
+        from . import interpolation_kernel
 
-    # perspective-correct weights (§3.5.1, eq. 3.4 with 1/w)
-    over_w = lam / tw
-    denominator = over_w.sum(axis=-1)  # (F, T)
-    mu = over_w / np.where(denominator != 0, denominator, 1.0)[..., None]
-    if shading is None:
-        value = np.einsum("fti,ftic->ftc", mu, tc[:, 0])  # (F, T, 4)
-        mu_pos, mu_neg = np.maximum(mu, 0), np.minimum(mu, 0)
-        low = np.einsum("fti,ftic->ftc", mu_pos, tc[:, 1]) + np.einsum("fti,ftic->ftc", mu_neg, tc[:, 2])
-        high = np.einsum("fti,ftic->ftc", mu_pos, tc[:, 2]) + np.einsum("fti,ftic->ftc", mu_neg, tc[:, 1])
-        error = _interpolation_error(tx, ty, tm, tw, tc[:, 0], value, denominator, ccx, ccy)
-        # A channel equal at every vertex is interpolated as a constant (exactly, under GL_FLAT;
-        # within the roundings of c*(1/w)/(1/w) when smooth).
-        constant = np.all(color == color[:, :1, :1], axis=(1, 2))[:, None, :]  # (F, 1, 4)
-        error = np.where(constant, CONSTANT_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(value), error)
+        shape = (len(cx), len(triples))
+        value, low, high, error = (np.empty(shape + (4,)) for _ in range(4))
+        depth, depth_err, accepted, best = np.empty(shape), np.empty(shape), np.empty(shape, bool), np.empty(len(cx), np.int64)
+        constant = np.all(color == color[:, :1, :1], axis=(1, 2))
+        x, y, z, clip_w, moved, color = (np.ascontiguousarray(a, np.float64) for a in (x, y, z, clip_w, moved, color))
+        interpolation_kernel.candidate_values(
+            x, y, z, clip_w, moved, color, constant, np.ascontiguousarray(triples, np.int64), np.ascontiguousarray(fan),
+            np.ascontiguousarray(cx, np.float64), np.ascontiguousarray(cy, np.float64), target.bounds,
+            target.rasterizer.exact_snapping, target.rasterizer.subpixel_bits,
+            value, low, high, error, depth, depth_err, accepted, best)
     else:
-        value, low, high, error = _shade_per_pixel(shading, triples, accepted, mu, denominator, tx, ty, tm, tw, ccx, ccy)
-    depth = np.einsum("fti,fti->ft", lam, tz) * DEPTH_MAX
-    depth_err = _plane_error(tx, ty, tm, tz[..., None], ccx, ccy)[..., 0] * DEPTH_MAX
-
+        value, low, high, error, depth, depth_err, accepted, best = candidate_values(
+            target, x, y, z, clip_w, moved, color, triples, fan, cx, cy, shading)
+    rows = np.arange(len(cx))
     chosen = value[rows, best]
     predicted = color_to_rgba8(np.clip(chosen, 0, 1))
     exact_lo, exact_hi = rgba8_bounds(chosen, chosen, error[rows, best])
@@ -111,6 +85,81 @@ def interpolate(
         "depth_err": np.max(np.where(accepted, depth_err, 0.0), axis=1),
     }
 
+
+def candidate_values(
+    target: Target,
+    x: np.ndarray,
+    y: np.ndarray,
+    z: np.ndarray,
+    clip_w: np.ndarray,
+    moved: np.ndarray,
+    color: np.ndarray,
+    triples: np.ndarray,
+    fan: np.ndarray,
+    cx: np.ndarray,
+    cy: np.ndarray,
+    shading: tuple[FragmentShader, np.ndarray] | None = None,
+) -> tuple[np.ndarray, ...]:
+    """Each fragment's colour and depth in each of its candidate triangles, by numpy (the
+    arguments are ``interpolate``'s; ``interpolation_kernel`` is numba's engine of the same,
+    without per-pixel shading).
+
+    Returns value, low, high, error (F, T, 4): the colour, its lowest and highest value from the
+    vertex bounds, and the float32 error of evaluating it; depth, depth_err (F, T) in counts;
+    accepted (F, T) bool, the candidates that may hold the centre; best (F,) the fan triangle
+    that holds it (the prediction's).  Sums of three terms are written out, in the order the
+    numba engine takes them too.
+    """
+    tx, ty, tz, tw, tm = (np.take(v, triples, axis=1) for v in (x, y, z, clip_w, moved))  # (F, T, 3)
+    tc = np.take(color, triples, axis=2)  # (F, 3, T, 3, 4)
+    ccx, ccy = cx[:, None], cy[:, None]  # (F, 1)
+    area = (tx[..., 1] - tx[..., 0]) * (ty[..., 2] - ty[..., 0]) - (tx[..., 2] - tx[..., 0]) * (ty[..., 1] - ty[..., 0])
+    nondegenerate = area != 0  # (F, T)
+    safe_area = np.where(nondegenerate, area, 1.0)
+    # lam[i]: twice the signed area of (p, v_{i+1}, v_{i+2}) over twice the triangle's.
+    lam = np.stack(
+        [
+            ((tx[..., j] - ccx) * (ty[..., k] - ccy) - (tx[..., k] - ccx) * (ty[..., j] - ccy)) / safe_area
+            for j, k in ((1, 2), (2, 0), (0, 1))
+        ],
+        axis=-1,
+    )  # (F, T, 3)
+    lam = np.where(nondegenerate[..., None], lam, 0.0)
+    maybe = (coverage_band(target.rasterizer, tx, ty, tm, ccx, ccy, np.array([1, 2, 0]), np.array([2, 0, 1]))[0]
+             if target.bounds else np.zeros(tx.shape[:2], bool))
+    # signed distance (px) of the centre inside each edge; the edge opposite v_i is v_{i+1} v_{i+2}
+    opposite = np.hypot(np.roll(tx, -1, axis=-1) - np.roll(tx, -2, axis=-1), np.roll(ty, -1, axis=-1) - np.roll(ty, -2, axis=-1))
+    distance = np.min(lam * np.abs(area)[..., None] / np.where(opposite > 0, opposite, 1.0), axis=-1)
+    distance = np.where(nondegenerate, distance, -np.inf)
+    best = np.argmax(np.where(fan, distance, -np.inf), axis=1)  # (F,) the fan triangle holding the centre
+    accepted = (maybe & nondegenerate) | (np.arange(len(triples)) == best[:, None])  # (F, T)
+
+    # perspective-correct weights (§3.5.1, eq. 3.4 with 1/w)
+    over_w = lam / tw
+    denominator = (over_w[..., 0] + over_w[..., 1]) + over_w[..., 2]  # (F, T)
+    mu = over_w / np.where(denominator != 0, denominator, 1.0)[..., None]
+    if shading is None:
+        mu_pos, mu_neg = np.maximum(mu, 0), np.minimum(mu, 0)
+        value = _weighted(mu, tc[:, 0])  # (F, T, 4)
+        low = _weighted(mu_pos, tc[:, 1]) + _weighted(mu_neg, tc[:, 2])
+        high = _weighted(mu_pos, tc[:, 2]) + _weighted(mu_neg, tc[:, 1])
+        error = _interpolation_error(tx, ty, tm, tw, tc[:, 0], value, denominator, ccx, ccy)
+        # A channel equal at every vertex is interpolated as a constant (exactly, under GL_FLAT;
+        # within the roundings of c*(1/w)/(1/w) when smooth).
+        constant = np.all(color == color[:, :1, :1], axis=(1, 2))[:, None, :]  # (F, 1, 4)
+        error = np.where(constant, CONSTANT_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(value), error)
+    else:
+        value, low, high, error = _shade_per_pixel(shading, triples, accepted, mu, denominator, tx, ty, tm, tw, ccx, ccy)
+    depth = ((lam[..., 0] * tz[..., 0] + lam[..., 2] * tz[..., 2]) + lam[..., 1] * tz[..., 1]) * DEPTH_MAX
+    depth_err = _plane_error(tx, ty, tm, tz[..., None], ccx, ccy)[..., 0] * DEPTH_MAX
+    return value, low, high, error, depth, depth_err, accepted, best
+
+
+def _weighted(weights: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """sum_i weights_i values_i of (F, T, 3) weights and (F, T, 3, C) values, (F, T, C),
+    summed in vertex order."""
+    w = weights[..., None]
+    return (w[..., 0, :] * values[..., 0, :] + w[..., 1, :] * values[..., 1, :]) + w[..., 2, :] * values[..., 2, :]
 
 
 def _interpolation_error(

@@ -8,8 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..tiers import numba_imports
-from .coverage import compiled_coverage, coverage_band, covered_by_rasterizer
+from .coverage import polygon_cells
 from .depth import depth_counts_bounds, depth_keys
 from .fragments import EDGE, FACING, SPLIT, Fragments, edge_identities
 from .interpolation import interpolate
@@ -18,17 +17,9 @@ from .profiles import Target
 from .rounding import FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, rgba8_bounds
 
 
-def _box_size(extent: np.ndarray) -> np.ndarray:
-    """Pixels of square box to hold a polygon of that extent (P, 2) (with a margin of a pixel
-    either side): the next power of two, at least 4, so that few boxes share a size (each size
-    is one group of array operations); returns (P,)."""
-    size = np.ceil(extent.max(axis=-1)).astype(np.int64) + 3
-    return np.maximum(4, 2 ** np.ceil(np.log2(np.maximum(size, 1))).astype(np.int64))
-
-
 def polygon_fragments(target: Target, batches: Sequence[tuple[Polygons, np.ndarray]]) -> list[Fragments]:
-    """Group polygons by vertex count, shading, split freedom and bounding-box size; rasterize
-    each group at once.  batches: each Polygons with its polygons' orders in the draw (P,)."""
+    """Group polygons by vertex count, shading and split freedom, the prediction's apart from
+    the bound's alone; rasterize each group at once.  batches: each Polygons with its polygons' orders in the draw (P,)."""
     by_kind: dict[tuple[int, bool], list[tuple[Polygons, np.ndarray]]] = {}
     for polys, orders in batches:
         by_kind.setdefault((polys.window.shape[1], polys.per_pixel is not None), []).append((polys, orders))
@@ -36,49 +27,32 @@ def polygon_fragments(target: Target, batches: Sequence[tuple[Polygons, np.ndarr
     for (n, _), parts in by_kind.items():
         polys = Polygons.concatenate([p for p, _ in parts])
         orders = np.concatenate([o for _, o in parts])
-        xy = polys.window[..., :2]
-        box = _box_size(xy.max(axis=1) - xy.min(axis=1))                 # (P,)
-        # One integer per (split freedom, box size, bound only), ordered as those triples are.
-        keys = ((polys.split_free & (n > 3)).astype(np.int64) << 40) | (box << 1) | polys.bound_only
+        # One integer per (split freedom, bound only), ordered as those pairs are.
+        keys = ((polys.split_free & (n > 3)).astype(np.int64) << 1) | polys.bound_only
         unique, group = np.unique(keys, return_inverse=True)
         for j, key in enumerate(unique.tolist()):
-            split_free, side, bound_only = key >> 40, (key >> 1) & ((1 << 39) - 1), key & 1
+            split_free, bound_only = key >> 1, key & 1
             if bound_only and not target.bounds:
                 continue                              # they only widen the bounds
             rows = np.flatnonzero(group == j)
-            fragments.append(_polygon_group(target, polys.take(rows), orders[rows], n, bool(split_free), int(side),
-                                                 int(side), bool(bound_only)))
+            part = polys if len(unique) == 1 else polys.take(rows)
+            fragments.append(_polygon_group(target, part, orders[rows], n, bool(split_free), bool(bound_only)))
     return fragments
 
 
-def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, split_free: bool, bw: int, bh: int,
+def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, split_free: bool,
                    bound_only: bool) -> Fragments:
-    """Fragments of P convex n-gons whose bounding boxes fit in bw x bh pixels; orders (P,)
-    their places in the draw.
+    """Fragments of P convex n-gons; orders (P,) their places in the draw.
 
-    Coverage is evaluated over each polygon's box, (P, H, W); colour and depth only at the F
-    centres some rasterizer may cover.  Polygons shaded per pixel share the plan of one draw.
+    Coverage is evaluated at the centres about each polygon's bounding box
+    (``coverage.polygon_cells``); colour and depth only at the F centres some rasterizer may
+    cover.  Polygons shaded per pixel share the plan of one draw.
     """
     window, clip_w, moved = polys.window, polys.clip_w, polys.position_error     # (P, n, 3), (P, n), (P, n)
     color = np.stack([polys.color, polys.color_lo, polys.color_hi], axis=1)    # (P, 3, n, 4)
     x, y, z = window[..., 0], window[..., 1], window[..., 2]
-    ox = np.floor(x.min(axis=1) - 1).astype(np.int64)  # (P,) box origin, pixels
-    oy = np.floor(y.min(axis=1) - 1).astype(np.int64)
-    px = ox[:, None, None] + np.arange(bw)[None, None, :] + np.zeros((1, bh, 1), np.int64)  # (P, H, W)
-    py = oy[:, None, None] + np.arange(bh)[None, :, None] + np.zeros((1, 1, bw), np.int64)
-    inside_buffer = (px >= 0) & (px < target.width) & (py >= 0) & (py < target.height)
-
-    if numba_imports():
-        covered, maybe, certain, single = compiled_coverage(target.rasterizer, x, y, moved, ox, oy, bh, bw)
-    else:
-        covered = covered_by_rasterizer(target.rasterizer, x, y, px, py)
-        edges = np.arange(n), (np.arange(n) + 1) % n
-        maybe, certain, single = coverage_band(target.rasterizer, x[:, None, None], y[:, None, None], moved[:, None, None],
-                                                     px + 0.5, py + 0.5, *edges)
-    if not target.bounds:
-        maybe, certain, single = covered, covered, np.full(covered.shape, -1)
-    p, r, c = np.nonzero(inside_buffer & (maybe | covered))
-    certain, single = certain[p, r, c], single[p, r, c]
+    p, cell_x, cell_y, covered, certain, single = polygon_cells(target.rasterizer, x, y, moved, target.width,
+                                                                target.height, target.bounds)
     optional = polys.optional[p]
     if bound_only:
         covered[:] = False
@@ -96,7 +70,7 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
     frag = interpolate(
             target,
-        x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, px[p, r, c] + 0.5, py[p, r, c] + 0.5, shading
+        x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, cell_x + 0.5, cell_y + 0.5, shading
     )
     if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
         low, high = color[p, 1].min(axis=1), color[p, 2].max(axis=1)  # (F, 4) the vertex colours' hull
@@ -106,9 +80,9 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
         frag["reasons"] = frag["reasons"] | np.where(widened, SPLIT, 0).astype(np.uint8)
     keys = depth_keys(window)
     return Fragments(
-        pixel=py[p, r, c] * target.width + px[p, r, c],
+        pixel=cell_y * target.width + cell_x,
         order=orders[p],
-        covered=covered[p, r, c],
+        covered=covered,
         certain=certain,
         color=frag["color"],
         lo=frag["lo"],
