@@ -7,6 +7,7 @@ fractions.Fraction, never from the code under test.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from fractions import Fraction
 
 import numpy as np
@@ -408,3 +409,15 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
             assert value.dtype == kernel[name].dtype and np.array_equal(value, kernel[name]), name
         reasons = numpy_answer["reasons"]
         assert (reasons & VERTEX).any() and (reasons & SPLIT).any() == (n > 3 and bounds)
+
+
+def test_a_vertex_that_may_move_far_widens_the_centres_tested():
+    """A vertex whose transform may move it by 2 px (``position_error``) may put the triangle's
+    left edge 2 px further left: the centre (3.5, 6.5), 1.7 px left of the vertices' box, is
+    possible (some rasterizer covers it), though the predicted triangle does not cover it."""
+    xy = [(5.2, 5.2), (10.0, 5.2), (5.2, 10.0)]
+    red = (1.0, 0.0, 0.0, 1.0)
+    moved = replace(polygon(xy, [red]), position_error=np.full(3, 2.0))
+    image, lo, hi, why = render([moved], size=(16, 16))
+    assert tuple(image[6, 3]) == (0, 0, 0, 0) and (lo[6, 3, 0], hi[6, 3, 0]) == (0, 255) and why[6, 3] & EDGE
+    assert hi[6, 0, 0] == 0                    # 4.7 px left of the box: beyond any move
