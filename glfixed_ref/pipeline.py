@@ -426,10 +426,10 @@ def _colour_sums(rows: np.ndarray, use_back: bool | np.ndarray, at: np.ndarray) 
     if one is not None:
         primary, low, high = _colour_sum(_face(rows, one))
         return primary[at], low[at], high[at]
-    front, back = _colour_sum(_face(rows, False)), _colour_sum(_face(rows, True))
-    back_rows = np.asarray(use_back)[..., None]
-    primary, low, high = (np.where(back_rows, b[at], f[at]) for f, b in zip(front, back))
-    return primary, low, high
+    both = np.concatenate([rows[:, FRONT:FRONT + FACE_COLUMNS], rows[:, BACK:BACK + FACE_COLUMNS]])   # (2N, 24)
+    primary, low, high = _colour_sum(both)
+    at = at + len(rows) * np.asarray(use_back)          # the back's rows follow the front's
+    return primary[at], low[at], high[at]
 
 
 def _in_order(batched: Polygons | Points | Lines, batched_at: np.ndarray, pieces: Sequence[tuple[int, list[RasterPrimitive]]]

@@ -362,9 +362,11 @@ def test_the_coverage_kernel_is_the_numpy_coverage(profile: str, bounds: bool, m
             x[:, 2], y[:, 2] = x[:, 1], y[:, 0]
         moved = rng.uniform(0, 1e-3, (300, n)) * (rng.random((300, 1)) < 0.3)
         moved[:5] = 2.0                                                                # a margin of 2.5 px and more
+        moved[5], moved[6, 0] = np.inf, np.nan                                          # the whole buffer
         kernel = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)        # some cut by the buffer
         monkeypatch.setattr(coverage, "numba_imports", lambda: False)
-        numpy_cells = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)
+        with np.errstate(invalid="ignore"):                                            # the NaN and inf errors
+            numpy_cells = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)
         monkeypatch.undo()
         for numpy_answer, kernel_answer in zip(numpy_cells, kernel):
             assert numpy_answer.dtype == kernel_answer.dtype and np.array_equal(numpy_answer, kernel_answer)
@@ -379,7 +381,8 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
     """The numba engine of interpolation (``interpolation_kernel``) gives, bitwise, every value
     the numpy path gives (colour, bounds, reasons, depths) for random fragments of triangles and
     of split-free quads (every candidate triangle), perspective (w from 0.2 to 5), with
-    constant channels, vertex bounds, moved vertices, degenerate triangles and centres outside."""
+    constant channels, NaN colours, vertex bounds, moved vertices, degenerate triangles and
+    centres outside."""
     pytest.importorskip("numba")
     from glfixed_ref.raster import interpolation
     from glfixed_ref.raster.primitives import candidate_triangles
@@ -396,14 +399,18 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
         moved = rng.uniform(0, 1e-3, (count, n)) * (rng.random((count, 1)) < 0.3)
         best = rng.uniform(0, 1, (count, n, 4))
         best[:100, :, 3] = 1.0                                                        # a constant channel
+        best[100:110, 0, 1] = np.nan                                                  # undefined colours
         spread = rng.uniform(0, 0.05, (count, n, 4)) * (rng.random((count, 1, 1)) < 0.5)
         color = np.stack([best, np.clip(best - spread, 0, 1), np.clip(best + spread, 0, 1)], axis=1)
         cx, cy = np.floor(x.mean(axis=1) + rng.uniform(-3, 3, count)) + 0.5, np.floor(y.mean(axis=1)) + 0.5
         triples, fan = candidate_triangles(n, split_free and bounds)
-        args = (target, x, y, z, w, moved, color, triples, fan, cx, cy)
+        of = rng.integers(0, count, 2 * count)                                        # fragments of each polygon
+        cx, cy = cx[of] + rng.integers(-1, 2, len(of)), cy[of] + rng.integers(-1, 2, len(of))
+        args = (target, x, y, z, w, moved, color, of, triples, fan, cx, cy)
         kernel = interpolation.interpolate(*args)
         monkeypatch.setattr(interpolation, "numba_imports", lambda: False)
-        numpy_answer = interpolation.interpolate(*args)
+        with np.errstate(invalid="ignore"):                                            # the NaN colours
+            numpy_answer = interpolation.interpolate(*args)
         monkeypatch.undo()
         for name, value in numpy_answer.items():
             assert value.dtype == kernel[name].dtype and np.array_equal(value, kernel[name]), name

@@ -10,6 +10,10 @@ from ..tiers import numba_imports
 from .profiles import Rasterizer
 from .rounding import position_error, snap_to_subpixel, snapped_positions
 
+#: The largest margin (px) about a polygon whose centres are tested: any more passes every
+#: buffer's edge (and a margin of NaN, from a vertex error of NaN, is taken as it).
+MARGIN_CAP = 2.0**24
+
 
 def fill_rule(edge: np.ndarray, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
     """§3.5.1 leaves open which pixel centres on an edge a polygon owns; this is llvmpipe's rule.
@@ -37,20 +41,20 @@ def polygon_cells(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: n
     further near a sharp vertex, docs/BOUNDS.md, "Coverage").  Returns polygon, x, y (F,) int64
     in (polygon, y, x) order, covered and certain (F,) bool and single (F,) int64
     (``coverage_band``'s); without ``bounds`` certain is covered and single -1.  The numba
-    engine (``coverage_kernel``) where numba imports, bitwise the numpy one.
+    engine (``coverage_kernel``) for polygons of fewer than 8 vertices where numba imports,
+    bitwise the numpy one (whose sums of 8 terms or more numpy takes pairwise).
     """
+    if numba_imports() and x.shape[1] < 8:
+        from . import coverage_kernel
+
+        return coverage_kernel.run(x, y, moved, rasterizer.exact_snapping, rasterizer.subpixel_bits, width, height,
+                                   bounds)
     band_x, band_y, error, sign = band_vertices(rasterizer, x, y, moved)
     reach = np.maximum(np.abs(band_x - x), np.abs(band_y - y)) + error
-    margin = np.maximum(1.0, reach.max(axis=1) + 0.5)[:, None]                              # (P, 1)
+    margin = np.fmin(np.maximum(1.0, reach.max(axis=1) + 0.5), MARGIN_CAP)[:, None]         # (P, 1)
     xy = np.stack([x, y], axis=-1)                                                           # (P, n, 2)
     first = np.maximum(np.floor(xy.min(axis=1) - margin).astype(np.int64), 0)               # (P, 2)
     last = np.minimum(np.floor(xy.max(axis=1) + margin).astype(np.int64), [width - 1, height - 1])
-    if numba_imports():
-        from . import coverage_kernel
-
-        sx, sy, _ = snapped_counter_clockwise(rasterizer, x, y)
-        return coverage_kernel.run(sx, sy, rasterizer.subpixel_bits, band_x, band_y, x, y, error, sign,
-                                   first[:, 0], first[:, 1], last[:, 0], last[:, 1], bounds)
     # The numpy engine: (P, H, W) arrays for the polygons of each box size (a power of two).
     size = np.maximum(4, 2 ** np.ceil(np.log2(np.maximum(last - first + 1, 1).max(axis=1))).astype(np.int64))
     parts = [_cells_of(rasterizer, x[rows], y[rows], moved[rows], first[rows], last[rows], int(side), bounds, rows)

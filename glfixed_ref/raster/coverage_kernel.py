@@ -26,6 +26,93 @@ from typing import Any
 import numba
 import numpy as np
 
+from .coverage import MARGIN_CAP
+from .rounding import FLOAT32_ROUNDOFF
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def minimum(a: Any, b: Any) -> Any:
+    """numpy.minimum of two floats of one type: NaN if either is."""
+    return a if (a <= b or a != a) else b
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def maximum(a: Any, b: Any) -> Any:
+    """numpy.maximum of two floats of one type: NaN if either is."""
+    return a if (a >= b or a != a) else b
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def window_error(coord: float) -> float:
+    """``rounding.window_error``."""
+    return 8 * FLOAT32_ROUNDOFF * (abs(coord) + 1.0)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def band_positions(x: Any, y: Any, moved: Any, exact_snapping: bool, bits: int, band_x: Any, band_y: Any,
+                   error: Any) -> float:
+    """``coverage.band_vertices`` of one polygon, x, y, moved (n,): fills band_x, band_y, error
+    (n,) and returns the winding sign of band_x, band_y, +1.0 or -1.0."""
+    n = len(x)
+    step = 2.0**-bits
+    if exact_snapping:
+        for i in range(n):
+            ex, ey = window_error(x[i]) + moved[i], window_error(y[i]) + moved[i]
+            lo_x, hi_x = np.rint((x[i] - ex) / step), np.rint((x[i] + ex) / step)
+            lo_y, hi_y = np.rint((y[i] - ey) / step), np.rint((y[i] + ey) / step)
+            band_x[i], band_y[i] = (lo_x + hi_x) * (step / 2), (lo_y + hi_y) * (step / 2)
+            error[i] = maximum((hi_x - lo_x) * (step / 2), (hi_y - lo_y) * (step / 2))
+    else:
+        largest_x, largest_y = abs(x[0]), abs(y[0])
+        for i in range(1, n):
+            largest_x, largest_y = maximum(largest_x, abs(x[i])), maximum(largest_y, abs(y[i]))
+        shared = 2.0 ** -(bits + 1) + window_error(maximum(largest_x, largest_y))
+        for i in range(n):
+            band_x[i], band_y[i], error[i] = x[i], y[i], shared + moved[i]
+    area = 0.0                           # numpy's sum of fewer than 8 terms: in order, from 0
+    for i in range(n):
+        j = (i + 1) % n
+        area += band_x[i] * band_y[j] - band_x[j] * band_y[i]
+    return -1.0 if area < 0 else 1.0
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def polygon_setup(x: Any, y: Any, moved: Any, exact_snapping: bool, bits: int, width: int, height: int, sx: Any,
+                  sy: Any, band_x: Any, band_y: Any, error: Any, sign: Any, first_x: Any, first_y: Any, last_x: Any,
+                  last_y: Any) -> None:
+    """What ``polygon_cells`` takes of P convex polygons x, y, moved (P, n), n < 8, as
+    ``coverage.polygon_cells`` computes it: fills sx, sy (P, n) int64 (``snapped_counter_clockwise``),
+    band_x, band_y, error (P, n) and sign (P,) (``band_vertices``), and first_x ... last_y (P,)
+    int64 each polygon's cells, inclusive, inside the buffer."""
+    count, n = x.shape
+    scale = 2.0**bits
+    for p in range(count):
+        area = 0
+        for k in range(n):
+            sx[p, k] = np.int64(np.rint(np.float64(np.float32(x[p, k])) * scale))
+            sy[p, k] = np.int64(np.rint(np.float64(np.float32(y[p, k])) * scale))
+        for k in range(n):
+            j = (k + 1) % n
+            area += sx[p, k] * sy[p, j] - sx[p, j] * sy[p, k]
+        if area < 0:                     # counter-clockwise: the vertices reversed
+            for k in range(n // 2):
+                j = n - 1 - k
+                sx[p, k], sx[p, j] = sx[p, j], sx[p, k]
+                sy[p, k], sy[p, j] = sy[p, j], sy[p, k]
+        sign[p] = band_positions(x[p], y[p], moved[p], exact_snapping, bits, band_x[p], band_y[p], error[p])
+        reach = maximum(abs(band_x[p, 0] - x[p, 0]), abs(band_y[p, 0] - y[p, 0])) + error[p, 0]
+        low_x, low_y, high_x, high_y = x[p, 0], y[p, 0], x[p, 0], y[p, 0]
+        for k in range(1, n):
+            reach = maximum(reach, maximum(abs(band_x[p, k] - x[p, k]), abs(band_y[p, k] - y[p, k])) + error[p, k])
+            low_x, low_y = minimum(low_x, x[p, k]), minimum(low_y, y[p, k])
+            high_x, high_y = maximum(high_x, x[p, k]), maximum(high_y, y[p, k])
+        margin = maximum(1.0, reach + 0.5)
+        if not margin <= MARGIN_CAP:     # NaN too
+            margin = MARGIN_CAP
+        first_x[p], first_y[p] = max(np.int64(np.floor(low_x - margin)), 0), max(np.int64(np.floor(low_y - margin)), 0)
+        last_x[p] = min(np.int64(np.floor(high_x + margin)), width - 1)
+        last_y[p] = min(np.int64(np.floor(high_y + margin)), height - 1)
+
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def polygon_cells(sx: Any, sy: Any, bits: int, x: Any, y: Any, exact_x: Any, exact_y: Any, error: Any, sign: Any,
@@ -100,18 +187,20 @@ def polygon_cells(sx: Any, sy: Any, bits: int, x: Any, y: Any, exact_x: Any, exa
     return out
 
 
-def run(sx: np.ndarray, sy: np.ndarray, bits: int, x: np.ndarray, y: np.ndarray, exact_x: np.ndarray,
-        exact_y: np.ndarray, error: np.ndarray, sign: np.ndarray, first_x: np.ndarray, first_y: np.ndarray,
-        last_x: np.ndarray, last_y: np.ndarray, bounds: bool
-        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``polygon_cells`` into new arrays: (polygon, x, y, covered, certain, single), each (F,)."""
+def run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
+        bounds: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``coverage.polygon_cells`` of polygons x, y, moved (P, n), n < 8, by ``polygon_setup`` and
+    ``polygon_cells``: (polygon, x, y, covered, certain, single), each (F,)."""
+    x, y, moved = (np.ascontiguousarray(a, np.float64) for a in (x, y, moved))
+    count, n = x.shape
+    sx, sy = np.empty((count, n), np.int64), np.empty((count, n), np.int64)
+    band_x, band_y, error, sign = np.empty((count, n)), np.empty((count, n)), np.empty((count, n)), np.empty(count)
+    first_x, first_y, last_x, last_y = (np.empty(count, np.int64) for _ in range(4))
+    polygon_setup(x, y, moved, exact_snapping, bits, width, height, sx, sy, band_x, band_y, error, sign,
+                  first_x, first_y, last_x, last_y)
     cells = int(np.sum(np.maximum(last_x - first_x + 1, 0) * np.maximum(last_y - first_y + 1, 0)))
     polygon, cell_x, cell_y, single = (np.empty(cells, np.int64) for _ in range(4))
     covered, certain = np.empty(cells, np.bool_), np.empty(cells, np.bool_)
-    x, y, exact_x, exact_y, error, sign = (np.ascontiguousarray(a, np.float64)
-                                           for a in (x, y, exact_x, exact_y, error, sign))
-    first_x, first_y, last_x, last_y = (np.ascontiguousarray(a, np.int64) for a in (first_x, first_y, last_x, last_y))
-    count = polygon_cells(np.ascontiguousarray(sx, np.int64), np.ascontiguousarray(sy, np.int64), bits,
-                          x, y, exact_x, exact_y, error, sign, first_x, first_y, last_x, last_y, bounds,
+    found = polygon_cells(sx, sy, bits, band_x, band_y, x, y, error, sign, first_x, first_y, last_x, last_y, bounds,
                           polygon, cell_x, cell_y, covered, certain, single)
-    return tuple(a[:count] for a in (polygon, cell_x, cell_y, covered, certain, single))  # type: ignore[return-value]
+    return polygon[:found], cell_x[:found], cell_y[:found], covered[:found], certain[:found], single[:found]

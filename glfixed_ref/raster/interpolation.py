@@ -24,6 +24,7 @@ def interpolate(
     clip_w: np.ndarray,
     moved: np.ndarray,
     color: np.ndarray,
+    of: np.ndarray,
     triples: np.ndarray,
     fan: np.ndarray,
     cx: np.ndarray,
@@ -32,32 +33,31 @@ def interpolate(
 ) -> dict[str, np.ndarray]:
     """§3.5.1 eq. 3.4 (perspective-correct barycentric interpolation) over candidate triangles.
 
-    One row per fragment: x, y, z, clip_w, moved: (F, n) its polygon's vertices (moved: their
-    ``RasterPrimitive.position_error``); color: (F, 3, n, 4)
-    best, lowest and highest vertex colours; cx, cy: (F,) its centre.  triples: (T, 3) the
-    candidate triangles; fan: (T,) which ones llvmpipe uses.  The prediction comes from the
+    P polygons: x, y, z, clip_w, moved: (P, n) their vertices (moved: their
+    ``RasterPrimitive.position_error``); color: (P, 3, n, 4) best, lowest and highest vertex
+    colours.  F fragments: of (F,) each one's polygon; cx, cy: (F,) its centre.  triples: (T, 3)
+    the candidate triangles; fan: (T,) which ones llvmpipe uses.  The prediction comes from the
     fan triangle holding the centre; the bounds from every candidate that may hold it.
-    shading: per-pixel shading's (FragmentShader of the draw, (F, n, K) vertex inputs): the inputs
-    are interpolated instead of the colours and lit at each fragment (``shading.py``).
-    Returns (F,) arrays: color, lo, hi (F, 4) uint8, reasons uint8, depth (predicted counts),
-    depth_lo, depth_hi, depth_err (counts).
+    shading: per-pixel shading's (FragmentShader of the draw, (F, n, K) each fragment's vertex
+    inputs): the inputs are interpolated instead of the colours and lit at each fragment
+    (``shading.py``).  Returns (F,) arrays: color, lo, hi (F, 4) uint8, reasons uint8, depth
+    (predicted counts), depth_lo, depth_hi, depth_err (counts).
     """
     if shading is None and numba_imports():
         from . import interpolation_kernel
 
-        shape = (len(cx), len(triples))
-        value, low, high, error = (np.empty(shape + (4,)) for _ in range(4))
-        depth, depth_err, accepted, best = np.empty(shape), np.empty(shape), np.empty(shape, bool), np.empty(len(cx), np.int64)
-        constant = np.all(color == color[:, :1, :1], axis=(1, 2))
+        count = len(cx)
+        out: dict[str, np.ndarray] = {"color": np.empty((count, 4), np.uint8), "lo": np.empty((count, 4), np.uint8),
+               "hi": np.empty((count, 4), np.uint8), "reasons": np.empty(count, np.uint8),
+               **{name: np.empty(count) for name in ("depth", "depth_lo", "depth_hi", "depth_err")}}
         x, y, z, clip_w, moved, color = (np.ascontiguousarray(a, np.float64) for a in (x, y, z, clip_w, moved, color))
-        interpolation_kernel.candidate_values(
-            x, y, z, clip_w, moved, color, constant, np.ascontiguousarray(triples, np.int64), np.ascontiguousarray(fan),
-            np.ascontiguousarray(cx, np.float64), np.ascontiguousarray(cy, np.float64), target.bounds,
-            target.rasterizer.exact_snapping, target.rasterizer.subpixel_bits,
-            value, low, high, error, depth, depth_err, accepted, best)
-    else:
-        value, low, high, error, depth, depth_err, accepted, best = candidate_values(
-            target, x, y, z, clip_w, moved, color, triples, fan, cx, cy, shading)
+        interpolation_kernel.interpolate_fragments(
+            x, y, z, clip_w, moved, color, np.ascontiguousarray(of, np.int64), np.ascontiguousarray(triples, np.int64),
+            np.ascontiguousarray(fan), np.ascontiguousarray(cx, np.float64), np.ascontiguousarray(cy, np.float64),
+            target.bounds, target.rasterizer.exact_snapping, target.rasterizer.subpixel_bits, *out.values())
+        return out
+    value, low, high, error, depth, depth_err, accepted, best = candidate_values(
+        target, x[of], y[of], z[of], clip_w[of], moved[of], color[of], triples, fan, cx, cy, shading)
     rows = np.arange(len(cx))
     chosen = value[rows, best]
     predicted = color_to_rgba8(np.clip(chosen, 0, 1))

@@ -19,26 +19,10 @@ from typing import Any
 import numba
 import numpy as np
 
+from .coverage_kernel import band_positions, maximum, minimum
 from .depth import DEPTH_MAX
+from .fragments import SPLIT, TIE, VERTEX
 from .rounding import CONSTANT_ROUNDINGS, FLOAT32_ROUNDOFF, PLANE_ROUNDINGS
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _minimum(a: float, b: float) -> float:
-    """numpy.minimum of two floats: NaN if either is."""
-    return a if (a <= b or a != a) else b
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _maximum(a: float, b: float) -> float:
-    """numpy.maximum of two floats: NaN if either is."""
-    return a if (a >= b or a != a) else b
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _window_error(coord: float) -> float:
-    """``rounding.window_error``."""
-    return 8 * FLOAT32_ROUNDOFF * (abs(coord) + 1.0)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -58,24 +42,47 @@ def _plane_error(tx: Any, ty: Any, moved_max: float, v0: float, v1: float, v2: f
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def candidate_values(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color: Any, constant: Any, triples: Any,
-                     fan: Any, cx: Any, cy: Any, bounds: bool, exact_snapping: bool, bits: int, value: Any,
-                     low: Any, high: Any, error: Any, depth: Any, depth_err: Any, accepted: Any, best: Any) -> None:
-    """Fill value, low, high, error (F, T, 4), depth, depth_err (F, T), accepted (F, T) bool and
-    best (F,) int64 as ``interpolation.candidate_values`` does, for fragments without per-pixel
-    shading: x, y, z, clip_w, moved (F, n), color (F, 3, n, 4), constant (F, 4) bool, triples
-    (T, 3) int64, fan (T,) bool, cx, cy (F,)."""
-    count, candidates = len(cx), len(triples)
-    step = 2.0**-bits
+def _byte(value: float) -> np.uint8:
+    """A float in [0, 255] (or NaN, which numpy's cast makes 0) as numpy's astype(uint8) gives it."""
+    return np.uint8(0) if value != value else np.uint8(value)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _bound_byte(value: float, error: float, sign: float) -> np.uint8:
+    """One end of ``rounding.rgba8_bounds``: rint(clip(value * 255 + sign * error * 255, 0, 255))."""
+    scaled = value * 255.0 - error * 255.0 if sign < 0 else value * 255.0 + error * 255.0
+    return _byte(np.rint(minimum(maximum(scaled, 0.0), 255.0)))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color: Any, of: Any, triples: Any,
+                          fan: Any, cx: Any, cy: Any, bounds: bool, exact_snapping: bool, bits: int, out_color: Any,
+                          out_lo: Any, out_hi: Any, reasons: Any, out_depth: Any, depth_lo: Any, depth_hi: Any,
+                          out_depth_err: Any) -> None:
+    """``interpolation.interpolate`` of F fragments without per-pixel shading: x, y, z, clip_w,
+    moved (P, n) and color (P, 3, n, 4) the polygons', of (F,) int64 each fragment's polygon,
+    triples (T, 3) int64, fan (T,) bool, cx, cy (F,); fills its results: out_color, out_lo,
+    out_hi (F, 4) uint8, reasons (F,) uint8, out_depth, depth_lo, depth_hi, out_depth_err (F,)
+    float64.  Each candidate's values are ``interpolation.candidate_values``'."""
+    count, candidates, n = len(cx), len(triples), x.shape[1]
+    value, low, high, error = (np.empty((candidates, 4)), np.empty((candidates, 4)), np.empty((candidates, 4)),
+                               np.empty((candidates, 4)))
+    depth, depth_err, accepted = np.empty(candidates), np.empty(candidates), np.empty(candidates, np.bool_)
+    constant = np.empty(4, np.bool_)
     tx, ty, tz, tw, tm = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     bx, by, be = np.empty(3), np.empty(3), np.empty(3)
     lam, over_w, mu, distance = np.empty(3), np.empty(3), np.empty(3), np.empty(candidates)
     for f in range(count):
-        ccx, ccy = cx[f], cy[f]
+        ccx, ccy, g = cx[f], cy[f], of[f]
+        for c in range(4):       # a channel equal at every vertex, in the colour and both bounds
+            constant[c] = True
+            for s in range(3):
+                for v in range(n):
+                    constant[c] &= color[g, s, v, c] == color[g, 0, 0, c]
         for t in range(candidates):
             for i in range(3):
                 v = triples[t, i]
-                tx[i], ty[i], tz[i], tw[i], tm[i] = x[f, v], y[f, v], z[f, v], clip_w[f, v], moved[f, v]
+                tx[i], ty[i], tz[i], tw[i], tm[i] = x[g, v], y[g, v], z[g, v], clip_w[g, v], moved[g, v]
             area = (tx[1] - tx[0]) * (ty[2] - ty[0]) - (tx[2] - tx[0]) * (ty[1] - ty[0])
             nondegenerate = area != 0
             safe_area = area if nondegenerate else 1.0
@@ -86,22 +93,7 @@ def candidate_values(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color: Any
                     lam[i] = 0.0
             maybe = False
             if bounds:           # coverage_band's maybe of the triangle's edges (1, 2), (2, 0), (0, 1)
-                if exact_snapping:
-                    for i in range(3):
-                        ex, ey = _window_error(tx[i]) + tm[i], _window_error(ty[i]) + tm[i]
-                        lo_x, hi_x = np.rint((tx[i] - ex) / step), np.rint((tx[i] + ex) / step)
-                        lo_y, hi_y = np.rint((ty[i] - ey) / step), np.rint((ty[i] + ey) / step)
-                        bx[i], by[i] = (lo_x + hi_x) * (step / 2), (lo_y + hi_y) * (step / 2)
-                        be[i] = _maximum((hi_x - lo_x) * (step / 2), (hi_y - lo_y) * (step / 2))
-                else:
-                    magnitude = _maximum(_maximum(_maximum(abs(tx[0]), abs(tx[1])), abs(tx[2])),
-                                         _maximum(_maximum(abs(ty[0]), abs(ty[1])), abs(ty[2])))
-                    shared = 2.0 ** -(bits + 1) + _window_error(magnitude)
-                    for i in range(3):
-                        bx[i], by[i], be[i] = tx[i], ty[i], shared + tm[i]
-                winding = ((bx[0] * by[1] - bx[1] * by[0]) + (bx[1] * by[2] - bx[2] * by[1])) + (
-                    bx[2] * by[0] - bx[0] * by[2])
-                sign = -1.0 if winding < 0 else 1.0
+                sign = band_positions(tx, ty, tm, exact_snapping, bits, bx, by, be)
                 maybe = True
                 for i in range(3):
                     a, b = (i + 1) % 3, (i + 2) % 3
@@ -111,14 +103,14 @@ def candidate_values(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color: Any
                     repeated = (tx[a] == tx[b]) & (ty[a] == ty[b]) & (ea == eb)
                     point = (ax == qx) & (ay == qy) & (((ea == 0) & (eb == 0)) | repeated)
                     maybe &= (edge >= -band) | point
-            accepted[f, t] = maybe and nondegenerate
+            accepted[t] = maybe and nondegenerate
             if nondegenerate:
                 nearest = np.inf
                 for i in range(3):
                     j, k = (i + 1) % 3, (i + 2) % 3
                     opposite = np.hypot(tx[j] - tx[k], ty[j] - ty[k])
                     d = lam[i] * abs(area) / (opposite if opposite > 0 else 1.0)
-                    nearest = d if i == 0 else _minimum(nearest, d)
+                    nearest = d if i == 0 else minimum(nearest, d)
                 distance[t] = nearest
             else:
                 distance[t] = -np.inf
@@ -127,31 +119,57 @@ def candidate_values(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color: Any
             denominator = (over_w[0] + over_w[1]) + over_w[2]
             for i in range(3):
                 mu[i] = over_w[i] / (denominator if denominator != 0 else 1.0)
-            moved_max = _maximum(_maximum(tm[0], tm[1]), tm[2])
+            moved_max = maximum(maximum(tm[0], tm[1]), tm[2])
             denominator_err = _plane_error(tx, ty, moved_max, 1.0 / tw[0], 1.0 / tw[1], 1.0 / tw[2], ccx, ccy)
-            p0, p1, p2 = _maximum(mu[0], 0.0), _maximum(mu[1], 0.0), _maximum(mu[2], 0.0)
-            n0, n1, n2 = _minimum(mu[0], 0.0), _minimum(mu[1], 0.0), _minimum(mu[2], 0.0)
+            p0, p1, p2 = maximum(mu[0], 0.0), maximum(mu[1], 0.0), maximum(mu[2], 0.0)
+            n0, n1, n2 = minimum(mu[0], 0.0), minimum(mu[1], 0.0), minimum(mu[2], 0.0)
             for c in range(4):
                 v0, v1, v2 = triples[t, 0], triples[t, 1], triples[t, 2]
-                c0, c1, c2 = color[f, 0, v0, c], color[f, 0, v1, c], color[f, 0, v2, c]
-                lo0, lo1, lo2 = color[f, 1, v0, c], color[f, 1, v1, c], color[f, 1, v2, c]
-                hi0, hi1, hi2 = color[f, 2, v0, c], color[f, 2, v1, c], color[f, 2, v2, c]
+                c0, c1, c2 = color[g, 0, v0, c], color[g, 0, v1, c], color[g, 0, v2, c]
+                lo0, lo1, lo2 = color[g, 1, v0, c], color[g, 1, v1, c], color[g, 1, v2, c]
+                hi0, hi1, hi2 = color[g, 2, v0, c], color[g, 2, v1, c], color[g, 2, v2, c]
                 exact = (mu[0] * c0 + mu[1] * c1) + mu[2] * c2
-                value[f, t, c] = exact
-                low[f, t, c] = ((p0 * lo0 + p1 * lo1) + p2 * lo2) + ((n0 * hi0 + n1 * hi1) + n2 * hi2)
-                high[f, t, c] = ((p0 * hi0 + p1 * hi1) + p2 * hi2) + ((n0 * lo0 + n1 * lo1) + n2 * lo2)
-                if constant[f, c]:
-                    error[f, t, c] = CONSTANT_ROUNDINGS * FLOAT32_ROUNDOFF * abs(exact)
+                value[t, c] = exact
+                low[t, c] = ((p0 * lo0 + p1 * lo1) + p2 * lo2) + ((n0 * hi0 + n1 * hi1) + n2 * hi2)
+                high[t, c] = ((p0 * hi0 + p1 * hi1) + p2 * hi2) + ((n0 * lo0 + n1 * lo1) + n2 * lo2)
+                if constant[c]:
+                    error[t, c] = CONSTANT_ROUNDINGS * FLOAT32_ROUNDOFF * abs(exact)
                 else:
                     numerator_err = _plane_error(tx, ty, moved_max, c0 / tw[0], c1 / tw[1], c2 / tw[2], ccx, ccy)
-                    error[f, t, c] = (numerator_err + abs(exact) * denominator_err) / (
+                    error[t, c] = (numerator_err + abs(exact) * denominator_err) / (
                         abs(denominator) if denominator != 0 else 1.0) + 2 * FLOAT32_ROUNDOFF * abs(exact)
-            depth[f, t] = ((lam[0] * tz[0] + lam[2] * tz[2]) + lam[1] * tz[1]) * DEPTH_MAX
-            depth_err[f, t] = _plane_error(tx, ty, moved_max, tz[0], tz[1], tz[2], ccx, ccy) * DEPTH_MAX
+            depth[t] = ((lam[0] * tz[0] + lam[2] * tz[2]) + lam[1] * tz[1]) * DEPTH_MAX
+            depth_err[t] = _plane_error(tx, ty, moved_max, tz[0], tz[1], tz[2], ccx, ccy) * DEPTH_MAX
         chosen, top = 0, -np.inf
         for t in range(candidates):
             d = distance[t] if fan[t] else -np.inf
             if t == 0 or d > top or (d != d and top == top):
                 chosen, top = t, d
-        best[f] = chosen
-        accepted[f, chosen] = True
+        accepted[chosen] = True
+        exact_wide, vertex_wide, split_wide = False, False, False
+        for c in range(4):
+            chosen_value, chosen_error = value[chosen, c], error[chosen, c]
+            scaled = minimum(maximum(np.float32(minimum(maximum(chosen_value, 0.0), 1.0)), np.float32(0)),
+                             np.float32(1)) * np.float32(255)
+            predicted = _byte(np.rint(scaled))
+            exact_lo, exact_hi = _bound_byte(chosen_value, chosen_error, -1.0), _bound_byte(chosen_value, chosen_error, 1.0)
+            own_lo = _bound_byte(low[chosen, c], chosen_error, -1.0)
+            own_hi = _bound_byte(high[chosen, c], chosen_error, 1.0)
+            lowest, highest, largest = np.inf, -np.inf, 0.0
+            for t in range(candidates):
+                if accepted[t]:
+                    lowest, highest = minimum(lowest, low[t, c]), maximum(highest, high[t, c])
+                    largest = maximum(largest, error[t, c])
+            split_lo, split_hi = _bound_byte(lowest, largest, -1.0), _bound_byte(highest, largest, 1.0)
+            exact_wide |= exact_lo != exact_hi
+            vertex_wide |= (own_lo != exact_lo) | (own_hi != exact_hi)
+            split_wide |= (split_lo != own_lo) | (split_hi != own_hi)
+            out_color[f, c] = predicted
+            out_lo[f, c], out_hi[f, c] = min(split_lo, predicted), max(split_hi, predicted)
+        reasons[f] = (TIE if exact_wide else 0) | (VERTEX if vertex_wide else 0) | (SPLIT if split_wide else 0)
+        nearest, farthest, largest = np.inf, -np.inf, 0.0
+        for t in range(candidates):
+            if accepted[t]:
+                nearest, farthest = minimum(nearest, depth[t]), maximum(farthest, depth[t])
+                largest = maximum(largest, depth_err[t])
+        out_depth[f], depth_lo[f], depth_hi[f], out_depth_err[f] = depth[chosen], nearest, farthest, largest

@@ -61,17 +61,16 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     edge = np.where(certain, 0, EDGE).astype(np.uint8)
     certain &= ~optional
     single = np.where(optional, -1, single)
-    edge_keys, edge_sides = edge_identities(x, y)
-    shared = single >= 0
-    edge_key = np.where(shared, edge_keys[p, np.maximum(single, 0)], 0)
-    edge_side = np.where(shared, edge_sides[p, np.maximum(single, 0)], 0).astype(np.int8)
+    # The one edge a fragment is uncertain of, where it is one: identified for shared_edges_merged.
+    shared = np.flatnonzero(single >= 0)
+    of_shared, polygon = np.unique(p[shared], return_inverse=True)
+    edge_keys, edge_sides = edge_identities(x[of_shared], y[of_shared])
+    edge_key, edge_side = np.zeros(len(p), np.int64), np.zeros(len(p), np.int8)
+    edge_key[shared], edge_side[shared] = edge_keys[polygon, single[shared]], edge_sides[polygon, single[shared]]
 
     triples, fan = candidate_triangles(n, split_free and target.bounds)
     shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
-    frag = interpolate(
-            target,
-        x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, cell_x + 0.5, cell_y + 0.5, shading
-    )
+    frag = interpolate(target, x, y, z, clip_w, moved, color, p, triples, fan, cell_x + 0.5, cell_y + 0.5, shading)
     if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
         low, high = color[p, 1].min(axis=1), color[p, 2].max(axis=1)  # (F, 4) the vertex colours' hull
         hull_lo, hull_hi = rgba8_bounds(low, high, PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(high))
