@@ -681,11 +681,11 @@ class Pipeline:
         vertex_window = self.window(clip)                                # (N, 3), per vertex
         vertex_moved = self.window_errors(clip, clip_error)              # (N,)
         window, moved, corners = vertex_window[prims.indices], vertex_moved[prims.indices], clip[prims.indices]
-        done = inside[prims.indices].all(axis=1) & np.isfinite(window).all(axis=(1, 2))
+        done = (inside & np.isfinite(vertex_window).all(axis=1))[prims.indices].all(axis=1)
         if n == 4:
             done &= are_convex(window[..., :2])
         front, ambiguous = self._facings(window, moved)
-        covers = np.count_nonzero(np.any(corners != np.roll(corners, 1, axis=1), axis=2), axis=1) >= 3
+        covers = sum(np.any(corners[:, k] != corners[:, k - 1], axis=1).astype(np.int64) for k in range(n)) >= 3
         culled, other_culled = self._culled(front), self._culled(~front)
         predicted = np.flatnonzero(done & covers & ~culled)
         other = np.flatnonzero(done & covers & ambiguous & ~other_culled & (culled | two_sided))

@@ -361,7 +361,7 @@ def test_the_coverage_kernel_is_the_numpy_coverage(profile: str, bounds: bool, m
         if n == 4:        # convex quads: the triangles' hull order would not be convex; take a rectangle's
             x[:, 2], y[:, 2] = x[:, 1], y[:, 0]
         moved = rng.uniform(0, 1e-3, (300, n)) * (rng.random((300, 1)) < 0.3)
-        moved[:5] = 2.0                                                                # a margin of 2.5 px and more
+        moved[:5] = 2.0                                                                # a reach of 2 px and more
         moved[5], moved[6, 0] = np.inf, np.nan                                          # the whole buffer
         kernel = coverage.polygon_cells(rasterizer, x, y, moved, 20, 22, bounds)        # some cut by the buffer
         monkeypatch.setattr(coverage, "numba_imports", lambda: False)
@@ -421,10 +421,11 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
 def test_a_vertex_that_may_move_far_widens_the_centres_tested():
     """A vertex whose transform may move it by 2 px (``position_error``) may put the triangle's
     left edge 2 px further left: the centre (3.5, 6.5), 1.7 px left of the vertices' box, is
-    possible (some rasterizer covers it), though the predicted triangle does not cover it."""
+    possible (some rasterizer covers it), though the predicted triangle does not cover it; the
+    centre (2.5, 6.5), 2.7 px left, is not (no move of 2 px reaches it)."""
     xy = [(5.2, 5.2), (10.0, 5.2), (5.2, 10.0)]
     red = (1.0, 0.0, 0.0, 1.0)
     moved = replace(polygon(xy, [red]), position_error=np.full(3, 2.0))
     image, lo, hi, why = render([moved], size=(16, 16))
     assert tuple(image[6, 3]) == (0, 0, 0, 0) and (lo[6, 3, 0], hi[6, 3, 0]) == (0, 255) and why[6, 3] & EDGE
-    assert hi[6, 0, 0] == 0                    # 4.7 px left of the box: beyond any move
+    assert hi[6, 2, 0] == 0                    # 2.7 px left of the box: beyond any move

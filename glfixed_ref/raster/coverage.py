@@ -10,8 +10,8 @@ from ..tiers import numba_imports
 from .profiles import Rasterizer
 from .rounding import position_error, snap_to_subpixel, snapped_positions
 
-#: The largest margin (px) about a polygon whose centres are tested: any more passes every
-#: buffer's edge (and a margin of NaN, from a vertex error of NaN, is taken as it).
+#: The largest reach (px) about a polygon whose centres are tested: any more passes every
+#: buffer's edge (and a reach of NaN, from a vertex error of NaN, is taken as it).
 MARGIN_CAP = 2.0**24
 
 
@@ -34,11 +34,10 @@ def polygon_cells(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: n
     polygons x, y (P, n) cover or, with ``bounds``, ``coverage_band`` says some rasterizer may
     cover; moved (P, n) the vertices' ``RasterPrimitive.position_error``.
 
-    Each polygon's centres are tested over its bounding box widened by a margin of
-    ``max(1, r + 1/2)`` px, r the farthest any of its vertices may sit from its exact position
-    (``band_vertices``): the polygon some rasterizer draws has its vertices there, so it lies in
-    the box widened by r, and every centre that far is tested (the band's edge tests alone reach
-    further near a sharp vertex, docs/BOUNDS.md, "Coverage").  Returns polygon, x, y (F,) int64
+    The centres tested are those within r of each polygon's bounding box, r the farthest any of
+    its vertices may sit from its exact position (``band_vertices``): the polygon a rasterizer
+    draws has its vertices there, so it lies in the box widened by r (the band's edge tests
+    alone reach further near a sharp vertex, docs/BOUNDS.md, "Coverage").  Returns polygon, x, y (F,) int64
     in (polygon, y, x) order, covered and certain (F,) bool and single (F,) int64
     (``coverage_band``'s); without ``bounds`` certain is covered and single -1.  The numba
     engine (``coverage_kernel``) for polygons of fewer than 8 vertices where numba imports,
@@ -50,11 +49,10 @@ def polygon_cells(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray, moved: n
         return coverage_kernel.run(x, y, moved, rasterizer.exact_snapping, rasterizer.subpixel_bits, width, height,
                                    bounds)
     band_x, band_y, error, sign = band_vertices(rasterizer, x, y, moved)
-    reach = np.maximum(np.abs(band_x - x), np.abs(band_y - y)) + error
-    margin = np.fmin(np.maximum(1.0, reach.max(axis=1) + 0.5), MARGIN_CAP)[:, None]         # (P, 1)
+    reach = np.fmin((np.maximum(np.abs(band_x - x), np.abs(band_y - y)) + error).max(axis=1), MARGIN_CAP)[:, None]
     xy = np.stack([x, y], axis=-1)                                                           # (P, n, 2)
-    first = np.maximum(np.floor(xy.min(axis=1) - margin).astype(np.int64), 0)               # (P, 2)
-    last = np.minimum(np.floor(xy.max(axis=1) + margin).astype(np.int64), [width - 1, height - 1])
+    first = np.maximum(np.ceil(xy.min(axis=1) - reach - 0.5).astype(np.int64), 0)           # (P, 2)
+    last = np.minimum(np.floor(xy.max(axis=1) + reach - 0.5).astype(np.int64), [width - 1, height - 1])
     # The numpy engine: (P, H, W) arrays for the polygons of each box size (a power of two).
     size = np.maximum(4, 2 ** np.ceil(np.log2(np.maximum(last - first + 1, 1).max(axis=1))).astype(np.int64))
     parts = [_cells_of(rasterizer, x[rows], y[rows], moved[rows], first[rows], last[rows], int(side), bounds, rows)

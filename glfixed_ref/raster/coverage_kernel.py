@@ -106,12 +106,12 @@ def polygon_setup(x: Any, y: Any, moved: Any, exact_snapping: bool, bits: int, w
             reach = maximum(reach, maximum(abs(band_x[p, k] - x[p, k]), abs(band_y[p, k] - y[p, k])) + error[p, k])
             low_x, low_y = minimum(low_x, x[p, k]), minimum(low_y, y[p, k])
             high_x, high_y = maximum(high_x, x[p, k]), maximum(high_y, y[p, k])
-        margin = maximum(1.0, reach + 0.5)
-        if not margin <= MARGIN_CAP:     # NaN too
-            margin = MARGIN_CAP
-        first_x[p], first_y[p] = max(np.int64(np.floor(low_x - margin)), 0), max(np.int64(np.floor(low_y - margin)), 0)
-        last_x[p] = min(np.int64(np.floor(high_x + margin)), width - 1)
-        last_y[p] = min(np.int64(np.floor(high_y + margin)), height - 1)
+        if not reach <= MARGIN_CAP:      # NaN too
+            reach = MARGIN_CAP
+        first_x[p] = max(np.int64(np.ceil(low_x - reach - 0.5)), 0)
+        first_y[p] = max(np.int64(np.ceil(low_y - reach - 0.5)), 0)
+        last_x[p] = min(np.int64(np.floor(high_x + reach - 0.5)), width - 1)
+        last_y[p] = min(np.int64(np.floor(high_y + reach - 0.5)), height - 1)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
