@@ -39,6 +39,7 @@ from .raster import (
     fan_triangles,
     position_error,
 )
+from .raster.fragments import hash_rows
 from .shading import ATTRIBUTES, PerPixel, material_columns, shade_fragments
 from .state import GL_MAX_LIGHTS, MATERIAL_FIELDS, Material
 from .tiers import engine as engine_of
@@ -162,17 +163,35 @@ class Batch:
             return len(self.positions)
         return len(self.block.positions) if self.shared is None else len(self.shared)
 
-    def vertices(self, shared: bool = False) -> Vertices:
-        """The batch's vertices as arrays (N rows); where ``shared``, the rows ``shared`` indexes
-        (each distinct element once) where the batch has them."""
+    def vertices(self) -> Vertices:
+        """The batch's vertices as arrays (N rows, one a vertex as it arrived)."""
         if self.block is not None:
-            return self.block if shared or self.shared is None else self.block.take(self.shared)
+            return self.block if self.shared is None else self.block.take(self.shared)
         return Vertices(np.array(self.positions, dtype=np.float64).reshape(-1, 4),
                         np.array(self.normals, dtype=np.float64).reshape(-1, 3),
                         np.array(self.colors, dtype=np.float64).reshape(-1, 4),
                         _material_arrays([m[0] for m in self.materials]),
                         _material_arrays([m[1] for m in self.materials]),
                         np.array(self.unspecified, dtype=np.int64))
+
+    def distinct(self) -> tuple[Vertices, np.ndarray | None]:
+        """The batch's distinct vertices, and each vertex's row of them (N,); None where every
+        vertex is its own.  An array draw's elements are distinct as ``shared`` says (§2.8: an
+        element drawn again is glArrayElement of the same index); a glBegin/glEnd's vertices are
+        one where every input the vertex stage reads (position, normal, colour, both materials,
+        the unspecified values) is bitwise the same, since transformation and lighting make the
+        same of them."""
+        if self.block is not None:
+            return self.block, self.shared
+        vertices = self.vertices()
+        columns = np.hstack([vertices.positions, vertices.normals, vertices.colors,
+                             *(_material_columns(m) for m in (vertices.front, vertices.back)),
+                             vertices.unspecified[:, None].astype(np.float64)])
+        _, first, rows = np.unique(hash_rows(columns), return_index=True, return_inverse=True)
+        bits = columns.view(np.uint64)
+        if len(first) == len(columns) or not np.array_equal(bits[first][rows.reshape(-1)], bits):
+            return vertices, None                 # no repeats, or two rows' hashes collide
+        return vertices.take(first), rows.reshape(-1)
 
 
 @dataclass
@@ -314,6 +333,23 @@ def _scattered(part: Lit, rows: np.ndarray, count: int) -> Lit:
 
 
 def _material_arrays(materials: Sequence[Material]) -> MaterialArrays:
+    """The materials (one a vertex) as MaterialArrays.  A glBegin/glEnd's vertices share the
+    current Material until glMaterial replaces it (``Material.with_param`` makes a new one), so
+    each distinct object is read once and its rows repeated."""
+    ids = np.fromiter(map(id, materials), np.int64, len(materials))
+    _, first, rows = np.unique(ids, return_index=True, return_inverse=True)
+    if len(first) < len(materials):
+        return _distinct_material_arrays([materials[i] for i in first]).take(rows.reshape(-1))
+    return _distinct_material_arrays(materials)
+
+
+def _material_columns(material: MaterialArrays) -> np.ndarray:
+    """(N, 17) a face's material at each vertex: ambient, diffuse, specular, emission, shininess."""
+    return np.hstack([material.ambient, material.diffuse, material.specular, material.emission,
+                      material.shininess[:, None]])
+
+
+def _distinct_material_arrays(materials: Sequence[Material]) -> MaterialArrays:
     return MaterialArrays(
         ambient=np.array([m.ambient for m in materials]).reshape(-1, 4),
         diffuse=np.array([m.diffuse for m in materials]).reshape(-1, 4),
@@ -566,10 +602,10 @@ class Pipeline:
         # An element drawn again is the same vertex (§2.8: glArrayElement of the same index), so
         # the pixel path transforms and lights each once; feedback keeps a vertex a draw's element
         # (its records name it).
-        vertices = batch.vertices(shared=not feedback)
+        vertices, shared = (batch.vertices(), None) if feedback else batch.distinct()
         prims = assemble(batch.mode, len(batch))
-        if batch.shared is not None and not feedback:
-            prims = prims.gathered(batch.shared)
+        if shared is not None:
+            prims = prims.gathered(shared)
         eye, clip, clip_error = self.transform(vertices)
         per_pixel = self.per_pixel(vertices, eye)
         plan = self.plan() if per_pixel is not None else None

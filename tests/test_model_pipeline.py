@@ -975,3 +975,28 @@ def test_drawing_elements_that_repeat_is_drawing_their_vertices(mode: int) -> No
         assert np.count_nonzero(images[0][0][..., :3] != 25) > 100            # the sphere is drawn
         for shared, written_out in zip(*images):
             assert np.array_equal(shared, written_out)
+
+
+def test_a_glbegin_vertex_repeated_bitwise_is_lit_once_and_any_other_apart() -> None:
+    """``Batch.distinct``: a glBegin/glEnd's vertices are one where position, normal, colour,
+    both materials and the unspecified values are bitwise the same (transformation and lighting
+    make the same of them); a vertex that differs in any of them, or only in the sign of a zero,
+    stays a vertex of its own."""
+    from glfixed_ref.pipeline import Batch
+    from glfixed_ref.state import Material
+
+    red, green = Material(), Material().with_param("glMaterialfv", gl.GL_DIFFUSE, [0.0, 1.0, 0.0, 1.0])
+    batch = Batch(gl.GL_TRIANGLES)
+    normal, colour = np.array([0.0, 0.0, 1.0]), np.array([1.0, 1.0, 1.0, 1.0])
+    at = [np.array([x, 0.0, 0.0, 1.0]) for x in (0.0, 1.0, -0.0)]
+    rows = [(at[0], normal, colour, red), (at[1], normal, colour, red), (at[0], normal, colour, red),  # 0 1 0
+            (at[2], normal, colour, red),                                                              # -0.0
+            (at[0], np.array([0.0, 1.0, 0.0]), colour, red), (at[0], normal, colour * 0.5, red),         # normal, colour
+            (at[0], normal, colour, green), (at[1], normal, colour, red), (at[0], normal, colour, red)]  # material
+    for position, n, c, material in rows:
+        batch.add(position, n, c, (material, Material()))
+    vertices, shared = batch.distinct()
+    assert shared is not None and len(vertices.positions) == 6
+    assert shared[0] == shared[2] == shared[8] and shared[1] == shared[7]
+    assert len(set(shared[[0, 1, 3, 4, 5, 6]].tolist())) == 6
+    assert np.array_equal(vertices.take(shared).front.diffuse, batch.vertices().front.diffuse)

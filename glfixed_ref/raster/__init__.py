@@ -29,9 +29,10 @@ The stages, one module each, in the order a draw passes them:
 - ``profiles``: the choices the spec leaves open, as each measured driver makes them (``Rasterizer``);
 - ``primitives``: what the pipeline hands over (``RasterPrimitive``, ``Polygons``) and the
   splits a polygon allows; ``rounding``: float32 roundoff, snapping, the RGBA8 conversion;
-- ``coverage`` (and its numba engine ``coverage_kernel``), ``interpolation``: which centres a
-  polygon covers, and its colour and depth there; ``polygons``, ``points``, ``lines``: each
-  kind's fragments (``fragments.Fragments``);
+- ``coverage``, ``interpolation``: which centres a polygon covers, and its colour and depth
+  there, each with a numba engine bitwise its numpy one (``coverage_kernel``,
+  ``interpolation_kernel``: loops over a draw's polygons and fragments, used where numba
+  imports); ``polygons``, ``points``, ``lines``: each kind's fragments (``fragments.Fragments``);
 - ``depth``, ``framebuffer``: the depth test and the writes, in primitive order at every pixel.
 
 Per-pixel shading plugs in as a fragment stage (``primitives.FragmentShader``): the rasterizer
