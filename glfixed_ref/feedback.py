@@ -55,24 +55,61 @@ class FeedbackBuffer:
         """Write P clipped primitives of n vertices each, in order: window (P, n, 3), clip_w
         (P, n), color (P, n, 4); reset (P,) bool, for lines: GL_LINE_RESET_TOKEN (the first
         segment of a strip or loop).  Each vertex is written as this buffer's type lays it out
-        (Table 5.2), the values rounded to the buffer's float32 once."""
+        (Table 5.2), the values rounded to the buffer's float32 once.  The primitives that fit
+        are written in place, a column at a time; the one that does not is cut where the
+        buffer ends."""
+        if self.overflow:
+            return
         count, n = window.shape[:2]
+        head = 2 if kind == "polygon" else 1
+        stride = head + n * self.vertex_values
+        fits = min(count, (len(self.values) - self.count) // stride)
+        out = self.values[self.count:self.count + fits * stride].reshape(fits, stride)
+        self._heads(out[:, :head], kind, n, None if reset is None else reset[:fits])
+        self._vertices(out[:, head:].reshape(fits, n, self.vertex_values), window[:fits], clip_w[:fits],
+                       color[:fits])
+        self.count += fits * stride
+        if fits < count:                    # the next primitive, cut
+            partial = np.empty((1, stride), np.float32)
+            self._heads(partial[:, :head], kind, n, None if reset is None else reset[fits:fits + 1])
+            self._vertices(partial[:, head:].reshape(1, n, self.vertex_values), window[fits:fits + 1],
+                           clip_w[fits:fits + 1], color[fits:fits + 1])
+            self._write(partial[0])
+
+    @property
+    def vertex_values(self) -> int:
+        """How many values this buffer's type writes a vertex (Table 5.2)."""
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
-        columns = [window[..., 0], window[..., 1]] + ([window[..., 2]] if has_z else []) + (
-            [clip_w] if has_w else []) + ([color[..., c] for c in range(4)] if has_color else [])
+        return 2 + has_z + has_w + 4 * has_color + 4 * (self.kind in _TEXTURE_TYPES)
+
+    @staticmethod
+    def _heads(out: np.ndarray, kind: str, n: int, reset: np.ndarray | None) -> None:
+        """Each primitive's token (and a polygon's vertex count) into out (P, 1 or 2)."""
+        if kind == "point":
+            out[:, 0] = enums.GL_POINT_TOKEN
+        elif kind == "line":
+            out[:, 0] = enums.GL_LINE_TOKEN
+            if reset is not None:
+                out[reset, 0] = enums.GL_LINE_RESET_TOKEN
+        else:
+            out[:, 0], out[:, 1] = enums.GL_POLYGON_TOKEN, n
+
+    def _vertices(self, out: np.ndarray, window: np.ndarray, clip_w: np.ndarray, color: np.ndarray) -> None:
+        """The vertices' values, as this buffer's type lays them out, into out (P, n,
+        ``vertex_values``): window (P, n, 3), clip_w (P, n), color (P, n, 4)."""
+        has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
+        out[..., :2 + has_z] = window[..., :2 + has_z]
+        at = 2 + has_z
+        if has_w:
+            out[..., at] = clip_w
+            at += 1
+        if has_color:
+            out[..., at:at + 4] = color
+            at += 4
         if self.kind in _TEXTURE_TYPES:
             # The texture coordinates' default: vertices do not carry glTexCoord's values through
             # the pipeline (not modelled; the suite's feedback is GL_3D_COLOR, replay.py).
-            columns += [np.zeros((count, n)), np.zeros((count, n)), np.zeros((count, n)), np.ones((count, n))]
-        vertices = np.stack(columns, axis=-1).reshape(count, -1)
-        if kind == "point":
-            head = np.full((count, 1), float(enums.GL_POINT_TOKEN))
-        elif kind == "line":
-            resets = np.zeros(count, bool) if reset is None else reset
-            head = np.where(resets, float(enums.GL_LINE_RESET_TOKEN), float(enums.GL_LINE_TOKEN))[:, None]
-        else:
-            head = np.broadcast_to([float(enums.GL_POLYGON_TOKEN), float(n)], (count, 2))
-        self._write(np.hstack([head, vertices]).reshape(-1))
+            out[..., at:at + 4] = (0.0, 0.0, 0.0, 1.0)
 
     def pass_through(self, token: float) -> None:
         self._write([float(enums.GL_PASS_THROUGH_TOKEN), float(np.float32(token))])

@@ -10,6 +10,10 @@ is convex and finite goes through facing, culling and flat shading by masks at o
 (``Pipeline._batched``) to the rasterizer as one ``raster.Polygons``.  The rest (primitives that
 cross a clip plane, nonconvex ones, lines, points, per-pixel shading, and feedback) go one by one
 (``Pipeline._primitive``), in draw order with the batch (``_in_order``).
+
+Feedback (§5.3) takes the same split: the primitives that need no clipping are written to the
+buffer together from the vertices' arrays (``Pipeline._feedback_draw``), their records kept as
+indices (``BatchRecords``); only the rest are made into vertex rows (``vertex_rows``).
 """
 
 from __future__ import annotations
@@ -254,6 +258,68 @@ class VertexRecords:
         return out
 
 
+@dataclass
+class BatchRecords:
+    """The VertexRecords of P primitives of n vertices each that feedback wrote together
+    (``Pipeline._feedback_draw``): none clipped, undefined or droppable, so each vertex's record
+    is its draw vertex's lit colours.  Kept as indices into the draw's Lits; ``arrays`` makes
+    the VertexRecords when they are asked for (``Pipeline.feedback_records``).
+
+    lits: the front's and back's Lit.  sources: (P, n) int64 each vertex's index in them;
+    colour_sources: (P, n) the vertex whose colours it takes (the provoking one under GL_FLAT,
+    §2.14.7).  use_back: (P,) bool the face each primitive takes.  two_sided: the records keep
+    the other face's bounds.  flat: drawn under GL_FLAT.
+    """
+
+    lits: tuple[Lit, Lit | None]
+    sources: np.ndarray
+    colour_sources: np.ndarray
+    use_back: np.ndarray
+    two_sided: bool
+    flat: bool
+
+    def __len__(self) -> int:
+        return self.sources.size
+
+    def faces(self) -> np.ndarray:
+        """(P, n) bool: each vertex takes the back's colours."""
+        return np.broadcast_to(self.use_back[:, None], self.sources.shape)
+
+    def colours(self, name: str, at: np.ndarray, back: np.ndarray) -> np.ndarray:
+        """(P, n, 4) the Lit field ``name`` ("primary", "primary_lo" ...) at the vertices ``at``
+        (P, n): the back's where ``back`` (P, n) bool, the front's elsewhere; in the Lit's dtype."""
+        front, lit_back = self.lits
+        values: np.ndarray = getattr(front, name)[at]
+        if lit_back is not None and back.any():
+            values = np.where(back[..., None], getattr(lit_back, name)[at], values)
+        return values
+
+    def arrays(self) -> VertexRecords:
+        """The VertexRecords of the P * n vertices, in order (float64 colours, as the rows of
+        ``vertex_rows`` hold them)."""
+        front, back = self.lits
+        faces = self.faces()
+
+        def of(name: str, at: np.ndarray, use_back: np.ndarray) -> np.ndarray:
+            return self.colours(name, at, use_back).reshape(-1, 4).astype(np.float64)
+
+        reasons = front.reasons[self.sources] if back is None else \
+            np.where(faces, back.reasons[self.sources], front.reasons[self.sources])
+        opposite = None
+        if self.two_sided:
+            opposite = (of("primary_lo", self.colour_sources, ~faces), of("primary_hi", self.colour_sources, ~faces),
+                        of("primary_lo", self.sources, ~faces), of("primary_hi", self.sources, ~faces))
+        return VertexRecords(
+            self.sources.reshape(-1), of("primary_lo", self.colour_sources, faces),
+            of("primary_hi", self.colour_sources, faces), reasons.reshape(-1).astype(np.int64), faces.reshape(-1),
+            self.lits, of("primary", self.sources, faces), of("primary_lo", self.sources, faces),
+            of("primary_hi", self.sources, faces), np.zeros(len(self), bool), opposite, self.flat)
+
+    def records(self) -> list[VertexRecord]:
+        """One VertexRecord a vertex, in order."""
+        return self.arrays().records()
+
+
 @dataclass(frozen=True)
 class Facing:
     """A polygon's facing (§2.14.1) and culling (§3.5.1) as the model computes them.
@@ -382,6 +448,15 @@ def _face_block(lit: Lit) -> np.ndarray:
                       lit.secondary_lo, lit.secondary_hi])
 
 
+def vertex_rows(clip: np.ndarray, front: Lit, back: Lit | None, per_pixel: np.ndarray | None,
+                clip_error: np.ndarray) -> np.ndarray:
+    """(N, k) float64 the vertex rows that clipping interpolates, in this module's column layout:
+    clip coordinates (N, 4), each face's ``_face_block`` (the front's twice without a back),
+    per-pixel shading's columns where given, and the clip coordinates' error (N, 4)."""
+    return np.hstack([clip, _face_block(front), _face_block(back if back is not None else front)]
+                     + ([] if per_pixel is None else [per_pixel]) + [clip_error])
+
+
 def _face(rows: np.ndarray, use_back: bool | np.ndarray, start: int = 0) -> np.ndarray:
     """(..., FACE_COLUMNS) the front's or the back's colour columns of vertex rows (..., k):
     use_back a bool for all, or (...) bool, one a row; ``start``: the rows' columns begin at
@@ -437,7 +512,7 @@ class Pipeline:
         self.record_terms = record_terms
         #: What feedback wrote, in order: each draw's vertices (``feedback_records`` gives them one
         #: by one) and None for each glPassThrough.
-        self.feedback_sources: list[VertexRecords | None] = []
+        self.feedback_sources: list[VertexRecords | BatchRecords | None] = []
         #: Polygons the prediction culls that GL may return, facing the other way (``Facing``):
         #: each as its window coordinates (n, 3), colours (n, 4) and vertex records (droppable).
         self.optional_feedback: list[tuple[np.ndarray, np.ndarray, list[VertexRecord]]] = []
@@ -566,12 +641,10 @@ class Pipeline:
         if prims.kind != "polygon" and two_sided:
             used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
         front, back = self.lit(vertices, eye, used=used)
-        rows = np.hstack([clip, _face_block(front), _face_block(back if back is not None else front)]
-                         + ([] if per_pixel is None else [per_pixel])
-                         + [clip_error])
         if feedback:
-            self._feedback_draw(prims, rows, inside, front, back, plan, quad_from_v1)
+            self._feedback_draw(prims, clip, clip_error, front, back, per_pixel, inside, plan, quad_from_v1)
             return
+        rows = vertex_rows(clip, front, back, per_pixel, clip_error)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
         if faces is not None:
@@ -594,51 +667,58 @@ class Pipeline:
         for window_xy in nonconvex:
             ctx.framebuffer.undefined(window_xy)
 
-    def _feedback_draw(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, front: Lit, back: Lit | None,
-                       plan: Plan | None, quad_from_v1: bool) -> None:
+    def _feedback_draw(self, prims: Primitives, clip: np.ndarray, clip_error: np.ndarray, front: Lit, back: Lit | None,
+                       per_pixel: np.ndarray | None, inside: np.ndarray, plan: Plan | None, quad_from_v1: bool) -> None:
         """§5.3: a draw in feedback mode, its primitives in order.  Those that need no clipping
         and whose facing rounding cannot turn (every point, line, triangle and convex quad inside
         the view volume, of finite window coordinates and an area clear of 0) are written
-        together, flatshaded (§2.14.7), faced and culled (§2.14.1, §3.5.1) by masks; the rest
-        one by one (``_primitive``), between them.  rows: (N, k) the vertex rows."""
+        together straight from the vertices' arrays, flatshaded (§2.14.7), faced and culled
+        (§2.14.1, §3.5.1) by masks; the rest one by one (``_primitive``), between them, from the
+        vertex rows (``vertex_rows``, made only for them).  clip, clip_error: (N, 4) the
+        vertices' clip coordinates and their rounding error; front, back: their lit colours;
+        per_pixel: per-pixel shading's columns (N, ...) or None; inside: (N,) bool."""
         ctx = self.ctx
         n = prims.indices.shape[1]
         candidates = np.flatnonzero(inside[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
         idx = prims.indices[candidates]                                       # (C, n)
-        whole = rows[idx]                                                     # (C, n, k)
-        if ctx.shade_model == enums.GL_FLAT:      # as _primitive flatshades one
-            provoking = rows[prims.provoking[candidates]][:, None]
-            whole[..., FACES] = provoking[..., FACES]
-            whole[..., GEOMETRY.stop:CLIP_ERROR.start] = provoking[..., GEOMETRY.stop:CLIP_ERROR.start]
-        clip = whole[..., CLIP].reshape(-1, 4)
-        window = self.window(clip).reshape(len(candidates), n, 3)
-        together = np.isfinite(window).all(axis=(1, 2))
+        # The vertex whose colours each vertex takes: its own, or under GL_FLAT the provoking one's.
+        colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) \
+            if ctx.shade_model == enums.GL_FLAT else idx
+        window = self.window(clip)                                            # (N, 3)
+        together = np.isfinite(window).all(axis=1)[idx].all(axis=1)
         use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
         if prims.kind == "polygon":
-            moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(len(candidates), n)
-            facing, ambiguous = self._facings(window, moved)
-            together &= ~ambiguous & (whole[..., 3] > 0).all(axis=1)
+            facing, ambiguous = self._facings(window[idx], self.window_errors(clip, clip_error)[idx])
+            together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
-                together &= are_convex(window[..., :2])
+                together &= are_convex(window[idx][..., :2])
             use_back = (back is not None) & ~facing
             drawn = ~self._culled(facing)
         done = np.zeros(len(prims), bool)
         done[candidates[together]] = True
         written = np.flatnonzero(together & drawn)            # into the candidates, in draw order
         two_sided = prims.kind == "polygon" and back is not None
+        reset = prims.reset[candidates] if prims.kind == "line" else None
 
         def write(part: np.ndarray) -> None:
-            self._emit(prims.kind, whole[part], window[part], idx[part], rows, use_back[part], use_back[part],
-                       (front, back), np.zeros(len(part), bool), np.zeros(len(part), bool), two_sided,
-                       prims.reset[candidates[part]])
+            records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided,
+                                   ctx.shade_model == enums.GL_FLAT)
+            assert ctx.feedback is not None
+            ctx.feedback.primitives(prims.kind, window[records.sources], clip[records.sources, 3],
+                                    records.colours("primary", records.colour_sources, records.faces()),
+                                    None if reset is None else reset[part])
+            self.feedback_sources.append(records)
 
         start = 0
-        for k in np.flatnonzero(~done):
-            cut = int(np.searchsorted(candidates[written], k))
-            if cut > start:
-                write(written[start:cut])
-                start = cut
-            self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, [])
+        rest = np.flatnonzero(~done)
+        if len(rest):
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error)
+            for k in rest:
+                cut = int(np.searchsorted(candidates[written], k))
+                if cut > start:
+                    write(written[start:cut])
+                    start = cut
+                self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, [])
         if start < len(written):
             write(written[start:])
 

@@ -108,6 +108,26 @@ def test_feedback_overflow(size: int, returned: int) -> None:
     assert buf[:size] == f32(full[:size])
 
 
+@pytest.mark.parametrize("mode, size", [(gl.GL_POINTS, 20), (gl.GL_LINE_LOOP, 16), (gl.GL_LINE_LOOP, 30),
+                                        (gl.GL_TRIANGLE_STRIP, 25), (gl.GL_TRIANGLE_STRIP, 23)])
+def test_feedback_overflow_cuts_a_draw_where_the_buffer_ends(mode: int, size: int) -> None:
+    """A draw whose primitives are written together stops where the buffer ends, in the middle
+    of a primitive, as writing them one at a time would (§5.3): the buffer holds the first
+    ``size`` values that a large enough buffer receives, and glRenderMode returns -1."""
+    vertices = [(-0.5, -0.5, 0), (0.5, -0.5, 0), (-0.5, 0.5, 0), (0.5, 0.5, 0)]
+    full = Context(8, 8)
+    whole = full.glFeedbackBuffer(256, gl.GL_3D_COLOR)
+    full.glRenderMode(gl.GL_FEEDBACK)
+    immediate(mode, vertices)(full)
+    assert size < full.glRenderMode(gl.GL_RENDER)
+    ctx = Context(8, 8)
+    buf = ctx.glFeedbackBuffer(size, gl.GL_3D_COLOR)
+    ctx.glRenderMode(gl.GL_FEEDBACK)
+    immediate(mode, vertices)(ctx)
+    assert ctx.glRenderMode(gl.GL_RENDER) == -1
+    assert np.array_equal(buf, whole[:size])
+
+
 def test_feedback_count_resets_on_reentry() -> None:
     ctx = Context(8, 8)
     ctx.glFeedbackBuffer(64, gl.GL_2D)
