@@ -21,8 +21,13 @@ def plane_distances(clip: np.ndarray) -> np.ndarray:
 
 
 def inside_volume(clip: np.ndarray) -> np.ndarray:
-    """(n,) True where a vertex is inside every plane."""
-    return np.all(plane_distances(clip) >= 0, axis=1)
+    """(n,) True where a vertex is inside every plane: each of ``plane_distances`` >= 0, taken
+    a column at a time (numpy is quicker along columns than across a row of four)."""
+    w = clip[:, 3]
+    inside = np.ones(len(clip), bool)
+    for axis, sign in _PLANES:
+        inside &= w + sign * clip[:, axis] >= 0
+    return inside
 
 
 #: Unit roundoff of float32, the arithmetic of an implementation's clipping.

@@ -377,8 +377,10 @@ def _eye32(eye: np.ndarray) -> np.ndarray:
     if eye.dtype == np.float32:
         return np.ascontiguousarray(eye)
     points = np.ones((eye.shape[0], 4), dtype=np.float32)
+    w = np.asarray(eye[:, 3], dtype=np.float64)
     with np.errstate(invalid="ignore", divide="ignore"):
-        points[:, :3] = np.asarray(eye[:, :3], dtype=np.float64) / np.asarray(eye[:, 3:4], dtype=np.float64)
+        for axis in range(3):           # a column at a time: quicker in numpy than (C, 3) / (C, 1)
+            points[:, axis] = np.asarray(eye[:, axis], dtype=np.float64) / w
     return points
 
 

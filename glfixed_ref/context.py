@@ -1067,22 +1067,25 @@ class Context:
         self.unspecified &= ~self._array_values()
         self._array_element(i)
 
-    def _array_vertices(self, indices: np.ndarray) -> Vertices:
+    def _array_vertices(self, indices: np.ndarray | slice) -> Vertices:
         """The vertices that glArrayElement of each of ``indices`` (M,) in turn makes (§2.8), all
         at once: each enabled array's elements and the current values for the others
-        (``_vertices``).  GL_VERTEX_ARRAY is enabled."""
+        (``_vertices``).  ``indices`` may be a slice (glDrawArrays's consecutive elements, read
+        without gathering).  GL_VERTEX_ARRAY is enabled."""
         arrays = self._enabled_arrays()
         vertex = arrays[enums.GL_VERTEX_ARRAY]
-        positions = np.zeros((len(indices), 4))
+        coordinates = vertex.rows()[indices]
+        positions = np.zeros((len(coordinates), 4))
         positions[:, 3] = 1.0
-        positions[:, :vertex.size] = vertex.rows()[indices]
+        for axis in range(vertex.size):     # a column at a time: quicker in numpy
+            positions[:, axis] = coordinates[:, axis]
         normals = colors = None
         if enums.GL_NORMAL_ARRAY in arrays:
             normal = arrays[enums.GL_NORMAL_ARRAY]
             normals = _normalized(normal.rows()[indices], normal.gl_type)
         if enums.GL_COLOR_ARRAY in arrays:
             color = arrays[enums.GL_COLOR_ARRAY]
-            colors = np.ones((len(indices), 4))
+            colors = np.ones((len(coordinates), 4))
             colors[:, :color.size] = _normalized(color.rows()[indices], color.gl_type)
         return self._vertices(positions, normals, colors, self.unspecified & ~self._array_values())
 
@@ -1122,8 +1125,8 @@ class Context:
             if elements:       # each distinct element once (Batch.shared)
                 distinct, shared = np.unique(indices, return_inverse=True)
                 batch.extend(self._array_vertices(distinct), shared.reshape(-1))
-            else:
-                batch.extend(self._array_vertices(indices))
+            else:               # glDrawArrays: consecutive elements
+                batch.extend(self._array_vertices(slice(int(indices[0]), int(indices[-1]) + 1)))
         if len(indices):
             # The spec leaves the current values the arrays supplied unspecified (the bounds of
             # the vertices that use them are open); the prediction takes Mesa's: the values
@@ -1395,7 +1398,8 @@ def _normalized(row: np.ndarray, gl_type: int) -> np.ndarray:
     (never a view of a client array's memory: GL reads it when the command executes)."""
     values = np.array(row, dtype=np.float64)
     if gl_type in (enums.GL_FLOAT, enums.GL_DOUBLE):
-        return values if gl_type == enums.GL_DOUBLE else _f32(values)
+        # A float32 array's elements (a GL_FLOAT client array's) are GLfloat values already.
+        return values if gl_type == enums.GL_DOUBLE or getattr(row, "dtype", None) == np.float32 else _f32(values)
     info = np.iinfo(ARRAY_TYPES[gl_type])
     return integer_to_float(values, info.bits, signed=info.min < 0)
 

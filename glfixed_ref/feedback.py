@@ -96,20 +96,18 @@ class FeedbackBuffer:
 
     def _vertices(self, out: np.ndarray, window: np.ndarray, clip_w: np.ndarray, color: np.ndarray) -> None:
         """The vertices' values, as this buffer's type lays them out, into out (P, n,
-        ``vertex_values``): window (P, n, 3), clip_w (P, n), color (P, n, 4)."""
+        ``vertex_values``), a column at a time: window (P, n, 3), clip_w (P, n), color (P, n, 4)."""
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
-        out[..., :2 + has_z] = window[..., :2 + has_z]
-        at = 2 + has_z
-        if has_w:
-            out[..., at] = clip_w
-            at += 1
-        if has_color:
-            out[..., at:at + 4] = color
-            at += 4
+        columns: list[np.ndarray | float] = [window[..., 0], window[..., 1]]
+        columns += [window[..., 2]] if has_z else []
+        columns += [clip_w] if has_w else []
+        columns += [color[..., c] for c in range(4)] if has_color else []
         if self.kind in _TEXTURE_TYPES:
             # The texture coordinates' default: vertices do not carry glTexCoord's values through
             # the pipeline (not modelled; the suite's feedback is GL_3D_COLOR, replay.py).
-            out[..., at:at + 4] = (0.0, 0.0, 0.0, 1.0)
+            columns += [0.0, 0.0, 0.0, 1.0]
+        for at, values in enumerate(columns):
+            out[..., at] = values
 
     def pass_through(self, token: float) -> None:
         self._write([float(enums.GL_PASS_THROUGH_TOKEN), float(np.float32(token))])

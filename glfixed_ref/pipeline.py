@@ -289,9 +289,9 @@ class BatchRecords:
         """(P, n, 4) the Lit field ``name`` ("primary", "primary_lo" ...) at the vertices ``at``
         (P, n): the back's where ``back`` (P, n) bool, the front's elsewhere; in the Lit's dtype."""
         front, lit_back = self.lits
-        values: np.ndarray = getattr(front, name)[at]
+        values: np.ndarray = np.take(getattr(front, name), at, axis=0)
         if lit_back is not None and back.any():
-            values = np.where(back[..., None], getattr(lit_back, name)[at], values)
+            values = np.where(back[..., None], np.take(getattr(lit_back, name), at, axis=0), values)
         return values
 
     def arrays(self) -> VertexRecords:
@@ -534,22 +534,22 @@ class Pipeline:
         bounds computed where ``bounds`` (None: where the context computes them).  used: the
         vertices (N,) bool whose front and whose back colours the draw reads (``_BatchFaces.used``);
         the others' colours are NaN.  None: every vertex's."""
-        eye, clip, clip_error = self.transform(vertices)
+        eye, clip = self.transform(vertices)
+        clip_error = clip_errors(vertices.positions, self.ctx.modelview, self.ctx.projection)
         return (eye, clip, clip_error, *self.lit(vertices, eye, bounds, used))
 
-    def transform(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10) and the clip
-        coordinates' rounding error (N, 4, ``clip_errors``)."""
+    def transform(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray]:
+        """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10)."""
         ctx = self.ctx
         with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
             eye = vertices.positions @ ctx.modelview.T
             clip = eye @ ctx.projection.T
-        return eye, clip, clip_errors(vertices.positions, ctx.modelview, ctx.projection)
-
+        return eye, clip
     def lit(self, vertices: Vertices, eye: np.ndarray, bounds: bool | None = None,
-            used: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[Lit, Lit | None]:
+            used: tuple[np.ndarray, np.ndarray] | None = None, front_only: bool = False) -> tuple[Lit, Lit | None]:
         """The front (and, with two-sided lighting, the back) colours of a batch's vertices, eye
-        (N, 4) their eye coordinates (§2.14.1); ``bounds`` and ``used`` as ``light`` takes them."""
+        (N, 4) their eye coordinates (§2.14.1); ``bounds`` and ``used`` as ``light`` takes them;
+        ``front_only``: the front's alone (None for the back), all that points and lines take."""
         ctx = self.ctx
         bounds = ctx.bounds if bounds is None else bounds
         colors, unspecified = vertices.colors, vertices.unspecified
@@ -576,7 +576,7 @@ class Pipeline:
 
         front = light(normals, vertices.front, None if used is None else used[0])
         back = None
-        if ctx.light_model.two_side:
+        if ctx.light_model.two_side and not front_only:
             back = light(-normals, vertices.back, None if used is None else used[1])
         # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
         used_bits = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
@@ -622,7 +622,7 @@ class Pipeline:
         prims = assemble(batch.mode, len(batch))
         if batch.shared is not None and not feedback:
             prims = prims.gathered(batch.shared)
-        eye, clip, clip_error = self.transform(vertices)
+        eye, clip = self.transform(vertices)
         per_pixel = self.per_pixel(vertices, eye)
         plan = self.plan() if per_pixel is not None else None
         inside = inside_volume(clip)
@@ -631,9 +631,13 @@ class Pipeline:
         # module does).
         quad_from_v1 = batch.mode == enums.GL_QUADS and ctx.framebuffer.rasterizer.quad_from_v1(
             batch.elements, not np.all(inside))
+        if feedback:
+            self._feedback_draw(prims, vertices, eye, clip, per_pixel, inside, plan, quad_from_v1)
+            return
+        clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
         two_sided = ctx.is_on(enums.GL_LIGHTING) and ctx.light_model.two_side
         faces = None
-        if not feedback and plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
+        if plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
             faces = self._batch_faces(prims, clip, clip_error, inside, two_sided, quad_from_v1)
         # Only the colours some primitive reads are lit: a point's or a line's the front's alone
         # (§2.14.1: two-sided lighting is for polygons).
@@ -641,9 +645,6 @@ class Pipeline:
         if prims.kind != "polygon" and two_sided:
             used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
         front, back = self.lit(vertices, eye, used=used)
-        if feedback:
-            self._feedback_draw(prims, clip, clip_error, front, back, per_pixel, inside, plan, quad_from_v1)
-            return
         rows = vertex_rows(clip, front, back, per_pixel, clip_error)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
@@ -667,17 +668,22 @@ class Pipeline:
         for window_xy in nonconvex:
             ctx.framebuffer.undefined(window_xy)
 
-    def _feedback_draw(self, prims: Primitives, clip: np.ndarray, clip_error: np.ndarray, front: Lit, back: Lit | None,
+    def _feedback_draw(self, prims: Primitives, vertices: Vertices, eye: np.ndarray, clip: np.ndarray,
                        per_pixel: np.ndarray | None, inside: np.ndarray, plan: Plan | None, quad_from_v1: bool) -> None:
         """§5.3: a draw in feedback mode, its primitives in order.  Those that need no clipping
         and whose facing rounding cannot turn (every point, line, triangle and convex quad inside
         the view volume, of finite window coordinates and an area clear of 0) are written
         together straight from the vertices' arrays, flatshaded (§2.14.7), faced and culled
         (§2.14.1, §3.5.1) by masks; the rest one by one (``_primitive``), between them, from the
-        vertex rows (``vertex_rows``, made only for them).  clip, clip_error: (N, 4) the
-        vertices' clip coordinates and their rounding error; front, back: their lit colours;
-        per_pixel: per-pixel shading's columns (N, ...) or None; inside: (N,) bool."""
+        vertex rows (``vertex_rows``, made only for them).  vertices: the draw's; eye, clip: (N, 4)
+        their eye and clip coordinates; per_pixel: per-pixel shading's columns (N, ...) or None;
+        inside: (N,) bool."""
         ctx = self.ctx
+        # Every vertex is lit (its record names its colours), a point's or a line's front alone
+        # (§2.14.1: two-sided lighting is for polygons).
+        front, back = self.lit(vertices, eye, front_only=prims.kind != "polygon")
+        # The clip coordinates' error: polygons' facing needs it; the rest only in vertex rows.
+        clip_error: np.ndarray | None = None
         n = prims.indices.shape[1]
         candidates = np.flatnonzero(inside[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
         idx = prims.indices[candidates]                                       # (C, n)
@@ -685,13 +691,16 @@ class Pipeline:
         colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) \
             if ctx.shade_model == enums.GL_FLAT else idx
         window = self.window(clip)                                            # (N, 3)
-        together = np.isfinite(window).all(axis=1)[idx].all(axis=1)
+        finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
+        together = finite[idx].all(axis=1)
         use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
         if prims.kind == "polygon":
-            facing, ambiguous = self._facings(window[idx], self.window_errors(clip, clip_error)[idx])
+            clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
+            corners = np.take(window, idx, axis=0)                            # (C, n, 3)
+            facing, ambiguous = self._facings(corners, self.window_errors(clip, clip_error)[idx])
             together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
-                together &= are_convex(window[idx][..., :2])
+                together &= are_convex(corners[..., :2])
             use_back = (back is not None) & ~facing
             drawn = ~self._culled(facing)
         done = np.zeros(len(prims), bool)
@@ -704,7 +713,8 @@ class Pipeline:
             records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided,
                                    ctx.shade_model == enums.GL_FLAT)
             assert ctx.feedback is not None
-            ctx.feedback.primitives(prims.kind, window[records.sources], clip[records.sources, 3],
+            # (np.take gathers rows many times quicker than indexing with an array does)
+            ctx.feedback.primitives(prims.kind, np.take(window, records.sources, axis=0), clip[records.sources, 3],
                                     records.colours("primary", records.colour_sources, records.faces()),
                                     None if reset is None else reset[part])
             self.feedback_sources.append(records)
@@ -712,6 +722,8 @@ class Pipeline:
         start = 0
         rest = np.flatnonzero(~done)
         if len(rest):
+            if clip_error is None:
+                clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
             rows = vertex_rows(clip, front, back, per_pixel, clip_error)
             for k in rest:
                 cut = int(np.searchsorted(candidates[written], k))
@@ -1095,8 +1107,10 @@ class Pipeline:
         ctx = self.ctx
         x, y, w, h = (float(v) for v in ctx.viewport)
         near, far = ctx.depth_range
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ndc = clip[:, :3] / clip[:, 3:4]
-        return np.stack([(ndc[:, 0] + 1) * (w / 2) + x,
-                         (ndc[:, 1] + 1) * (h / 2) + y,
-                         ndc[:, 2] * ((far - near) / 2) + (near + far) / 2], axis=1)
+        window = np.empty((len(clip), 3))
+        clip_w = clip[:, 3]
+        with np.errstate(divide="ignore", invalid="ignore"):     # a column at a time: quicker in numpy
+            window[:, 0] = (clip[:, 0] / clip_w + 1) * (w / 2) + x
+            window[:, 1] = (clip[:, 1] / clip_w + 1) * (h / 2) + y
+            window[:, 2] = clip[:, 2] / clip_w * ((far - near) / 2) + (near + far) / 2
+        return window
