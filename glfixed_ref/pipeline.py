@@ -289,9 +289,9 @@ class BatchRecords:
         """(P, n, 4) the Lit field ``name`` ("primary", "primary_lo" ...) at the vertices ``at``
         (P, n): the back's where ``back`` (P, n) bool, the front's elsewhere; in the Lit's dtype."""
         front, lit_back = self.lits
-        values: np.ndarray = np.take(getattr(front, name), at, axis=0)
+        values = gathered(getattr(front, name), at)
         if lit_back is not None and back.any():
-            values = np.where(back[..., None], np.take(getattr(lit_back, name), at, axis=0), values)
+            values = np.where(back[..., None], gathered(getattr(lit_back, name), at), values)
         return values
 
     def arrays(self) -> VertexRecords:
@@ -446,6 +446,15 @@ def _face_block(lit: Lit) -> np.ndarray:
     """(N, 24) primary, secondary and their bounds, in the FACE_COLUMNS layout."""
     return np.hstack([lit.primary, lit.secondary, lit.primary_lo, lit.primary_hi,
                       lit.secondary_lo, lit.secondary_hi])
+
+
+def gathered(values: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """(P, n, ...) the rows of values (N, ...) at the vertex indices at (P, n): a view where
+    ``at`` reads every row once, in order (a whole draw of GL_POINTS, GL_LINES or GL_TRIANGLES),
+    else gathered by np.take (several times quicker than indexing with an array)."""
+    if at.size == len(values) and np.array_equal(at.reshape(-1), np.arange(at.size)):
+        return values.reshape(at.shape + values.shape[1:])
+    return np.take(values, at, axis=0)
 
 
 def vertex_rows(clip: np.ndarray, front: Lit, back: Lit | None, per_pixel: np.ndarray | None,
@@ -696,7 +705,7 @@ class Pipeline:
         use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
         if prims.kind == "polygon":
             clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
-            corners = np.take(window, idx, axis=0)                            # (C, n, 3)
+            corners = gathered(window, idx)                                   # (C, n, 3)
             facing, ambiguous = self._facings(corners, self.window_errors(clip, clip_error)[idx])
             together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
@@ -713,8 +722,7 @@ class Pipeline:
             records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided,
                                    ctx.shade_model == enums.GL_FLAT)
             assert ctx.feedback is not None
-            # (np.take gathers rows many times quicker than indexing with an array does)
-            ctx.feedback.primitives(prims.kind, np.take(window, records.sources, axis=0), clip[records.sources, 3],
+            ctx.feedback.primitives(prims.kind, gathered(window, records.sources), gathered(clip[:, 3], records.sources),
                                     records.colours("primary", records.colour_sources, records.faces()),
                                     None if reset is None else reset[part])
             self.feedback_sources.append(records)
