@@ -22,11 +22,13 @@ def plane_distances(clip: np.ndarray) -> np.ndarray:
 
 def inside_volume(clip: np.ndarray) -> np.ndarray:
     """(n,) True where a vertex is inside every plane: each of ``plane_distances`` >= 0, taken
-    a column at a time (numpy is quicker along columns than across a row of four)."""
+    a column at a time into two scratch arrays (numpy is quicker so than across rows of four)."""
     w = clip[:, 3]
     inside = np.ones(len(clip), bool)
+    distance, ahead = np.empty(len(clip)), np.empty(len(clip), bool)
     for axis, sign in _PLANES:
-        inside &= w + sign * clip[:, axis] >= 0
+        (np.add if sign > 0 else np.subtract)(w, clip[:, axis], out=distance)
+        inside &= np.greater_equal(distance, 0, out=ahead)
     return inside
 
 
