@@ -56,24 +56,19 @@ class FeedbackBuffer:
         (P, n), color (P, n, 4); reset (P,) bool, for lines: GL_LINE_RESET_TOKEN (the first
         segment of a strip or loop).  Each vertex is written as this buffer's type lays it out
         (Table 5.2), the values rounded to the buffer's float32 once.  The primitives that fit
-        are written in place, a column at a time; the one that does not is cut where the
-        buffer ends."""
+        are written in place; the one that does not is cut where the buffer ends."""
         if self.overflow:
             return
         count, n = window.shape[:2]
-        head = 2 if kind == "polygon" else 1
-        stride = head + n * self.vertex_values
+        stride = (2 if kind == "polygon" else 1) + n * self.vertex_values
         fits = min(count, (len(self.values) - self.count) // stride)
-        out = self.values[self.count:self.count + fits * stride].reshape(fits, stride)
-        self._heads(out[:, :head], kind, n, None if reset is None else reset[:fits])
-        self._vertices(out[:, head:].reshape(fits, n, self.vertex_values), window[:fits], clip_w[:fits],
-                       color[:fits])
+        whole, cut = slice(0, fits), slice(fits, fits + 1)
+        self._fill(self.values[self.count:self.count + fits * stride].reshape(fits, stride), kind,
+                   window[whole], clip_w[whole], color[whole], None if reset is None else reset[whole])
         self.count += fits * stride
-        if fits < count:                    # the next primitive, cut
+        if fits < count:
             partial = np.empty((1, stride), np.float32)
-            self._heads(partial[:, :head], kind, n, None if reset is None else reset[fits:fits + 1])
-            self._vertices(partial[:, head:].reshape(1, n, self.vertex_values), window[fits:fits + 1],
-                           clip_w[fits:fits + 1], color[fits:fits + 1])
+            self._fill(partial, kind, window[cut], clip_w[cut], color[cut], None if reset is None else reset[cut])
             self._write(partial[0])
 
     @property
@@ -82,9 +77,12 @@ class FeedbackBuffer:
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
         return 2 + has_z + has_w + 4 * has_color + 4 * (self.kind in _TEXTURE_TYPES)
 
-    @staticmethod
-    def _heads(out: np.ndarray, kind: str, n: int, reset: np.ndarray | None) -> None:
-        """Each primitive's token (and a polygon's vertex count) into out (P, 1 or 2)."""
+    def _fill(self, out: np.ndarray, kind: str, window: np.ndarray, clip_w: np.ndarray, color: np.ndarray,
+              reset: np.ndarray | None) -> None:
+        """P primitives into out (P, stride), a column at a time (numpy is quicker so): each one's
+        token (and a polygon's vertex count), then its vertices' values; arguments as
+        ``primitives`` takes them."""
+        count, n = window.shape[:2]
         if kind == "point":
             out[:, 0] = enums.GL_POINT_TOKEN
         elif kind == "line":
@@ -93,10 +91,7 @@ class FeedbackBuffer:
                 out[reset, 0] = enums.GL_LINE_RESET_TOKEN
         else:
             out[:, 0], out[:, 1] = enums.GL_POLYGON_TOKEN, n
-
-    def _vertices(self, out: np.ndarray, window: np.ndarray, clip_w: np.ndarray, color: np.ndarray) -> None:
-        """The vertices' values, as this buffer's type lays them out, into out (P, n,
-        ``vertex_values``), a column at a time: window (P, n, 3), clip_w (P, n), color (P, n, 4)."""
+        vertices = out[:, 2 if kind == "polygon" else 1:].reshape(count, n, self.vertex_values)
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
         columns: list[np.ndarray | float] = [window[..., 0], window[..., 1]]
         columns += [window[..., 2]] if has_z else []
@@ -107,7 +102,7 @@ class FeedbackBuffer:
             # the pipeline (not modelled; the suite's feedback is GL_3D_COLOR, replay.py).
             columns += [0.0, 0.0, 0.0, 1.0]
         for at, values in enumerate(columns):
-            out[..., at] = values
+            vertices[..., at] = values
 
     def pass_through(self, token: float) -> None:
         self._write([float(enums.GL_PASS_THROUGH_TOKEN), float(np.float32(token))])

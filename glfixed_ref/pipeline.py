@@ -554,6 +554,7 @@ class Pipeline:
             eye = vertices.positions @ ctx.modelview.T
             clip = eye @ ctx.projection.T
         return eye, clip
+
     def lit(self, vertices: Vertices, eye: np.ndarray, bounds: bool | None = None,
             used: tuple[np.ndarray, np.ndarray] | None = None, front_only: bool = False) -> tuple[Lit, Lit | None]:
         """The front (and, with two-sided lighting, the back) colours of a batch's vertices, eye
@@ -697,8 +698,8 @@ class Pipeline:
         candidates = np.flatnonzero(inside[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
         idx = prims.indices[candidates]                                       # (C, n)
         # The vertex whose colours each vertex takes: its own, or under GL_FLAT the provoking one's.
-        colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) \
-            if ctx.shade_model == enums.GL_FLAT else idx
+        flat = ctx.shade_model == enums.GL_FLAT
+        colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) if flat else idx
         window = self.window(clip)                                            # (N, 3)
         finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
         together = finite[idx].all(axis=1)
@@ -719,8 +720,7 @@ class Pipeline:
         reset = prims.reset[candidates] if prims.kind == "line" else None
 
         def write(part: np.ndarray) -> None:
-            records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided,
-                                   ctx.shade_model == enums.GL_FLAT)
+            records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided, flat)
             assert ctx.feedback is not None
             ctx.feedback.primitives(prims.kind, gathered(window, records.sources), gathered(clip[:, 3], records.sources),
                                     records.colours("primary", records.colour_sources, records.faces()),
