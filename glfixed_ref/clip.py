@@ -21,8 +21,15 @@ def plane_distances(clip: np.ndarray) -> np.ndarray:
 
 
 def inside_volume(clip: np.ndarray) -> np.ndarray:
-    """(n,) True where a vertex is inside every plane."""
-    return np.all(plane_distances(clip) >= 0, axis=1)
+    """(n,) True where a vertex is inside every plane: each of ``plane_distances`` >= 0, taken
+    a column at a time into two scratch arrays (numpy is quicker so than across rows of four)."""
+    w = clip[:, 3]
+    inside = np.ones(len(clip), bool)
+    distance, ahead = np.empty(len(clip)), np.empty(len(clip), bool)
+    for axis, sign in _PLANES:
+        (np.add if sign > 0 else np.subtract)(w, clip[:, axis], out=distance)
+        inside &= np.greater_equal(distance, 0, out=ahead)
+    return inside
 
 
 #: Unit roundoff of float32, the arithmetic of an implementation's clipping.

@@ -10,6 +10,10 @@ is convex and finite goes through facing, culling and flat shading by masks at o
 (``Pipeline._batched``) to the rasterizer as one ``raster.Polygons``.  The rest (primitives that
 cross a clip plane, nonconvex ones, lines, points, per-pixel shading, and feedback) go one by one
 (``Pipeline._primitive``), in draw order with the batch (``_in_order``).
+
+Feedback (§5.3) takes the same split: the primitives that need no clipping are written to the
+buffer together from the vertices' arrays (``Pipeline._feedback_draw``), their records kept as
+indices (``BatchRecords``); only the rest are made into vertex rows (``vertex_rows``).
 """
 
 from __future__ import annotations
@@ -273,6 +277,68 @@ class VertexRecords:
         return out
 
 
+@dataclass
+class BatchRecords:
+    """The VertexRecords of P primitives of n vertices each that feedback wrote together
+    (``Pipeline._feedback_draw``): none clipped, undefined or droppable, so each vertex's record
+    is its draw vertex's lit colours.  Kept as indices into the draw's Lits; ``arrays`` makes
+    the VertexRecords when they are asked for (``Pipeline.feedback_records``).
+
+    lits: the front's and back's Lit.  sources: (P, n) int64 each vertex's index in them;
+    colour_sources: (P, n) the vertex whose colours it takes (the provoking one under GL_FLAT,
+    §2.14.7).  use_back: (P,) bool the face each primitive takes.  two_sided: the records keep
+    the other face's bounds.  flat: drawn under GL_FLAT.
+    """
+
+    lits: tuple[Lit, Lit | None]
+    sources: np.ndarray
+    colour_sources: np.ndarray
+    use_back: np.ndarray
+    two_sided: bool
+    flat: bool
+
+    def __len__(self) -> int:
+        return self.sources.size
+
+    def faces(self) -> np.ndarray:
+        """(P, n) bool: each vertex takes the back's colours."""
+        return np.broadcast_to(self.use_back[:, None], self.sources.shape)
+
+    def colours(self, name: str, at: np.ndarray, back: np.ndarray) -> np.ndarray:
+        """(P, n, 4) the Lit field ``name`` ("primary", "primary_lo" ...) at the vertices ``at``
+        (P, n): the back's where ``back`` (P, n) bool, the front's elsewhere; in the Lit's dtype."""
+        front, lit_back = self.lits
+        values = gathered(getattr(front, name), at)
+        if lit_back is not None and back.any():
+            values = np.where(back[..., None], gathered(getattr(lit_back, name), at), values)
+        return values
+
+    def arrays(self) -> VertexRecords:
+        """The VertexRecords of the P * n vertices, in order (float64 colours, as the rows of
+        ``vertex_rows`` hold them)."""
+        front, back = self.lits
+        faces = self.faces()
+
+        def of(name: str, at: np.ndarray, use_back: np.ndarray) -> np.ndarray:
+            return self.colours(name, at, use_back).reshape(-1, 4).astype(np.float64)
+
+        reasons = front.reasons[self.sources] if back is None else \
+            np.where(faces, back.reasons[self.sources], front.reasons[self.sources])
+        opposite = None
+        if self.two_sided:
+            opposite = (of("primary_lo", self.colour_sources, ~faces), of("primary_hi", self.colour_sources, ~faces),
+                        of("primary_lo", self.sources, ~faces), of("primary_hi", self.sources, ~faces))
+        return VertexRecords(
+            self.sources.reshape(-1), of("primary_lo", self.colour_sources, faces),
+            of("primary_hi", self.colour_sources, faces), reasons.reshape(-1).astype(np.int64), faces.reshape(-1),
+            self.lits, of("primary", self.sources, faces), of("primary_lo", self.sources, faces),
+            of("primary_hi", self.sources, faces), np.zeros(len(self), bool), opposite, self.flat)
+
+    def records(self) -> list[VertexRecord]:
+        """One VertexRecord a vertex, in order."""
+        return self.arrays().records()
+
+
 @dataclass(frozen=True)
 class Facing:
     """A polygon's facing (§2.14.1) and culling (§3.5.1) as the model computes them.
@@ -428,6 +494,24 @@ def _uniform(use_back: bool | np.ndarray) -> bool | None:
     return None
 
 
+def gathered(values: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """(P, n, ...) the rows of values (N, ...) at the vertex indices at (P, n): a view where
+    ``at`` reads every row once, in order (a whole draw of GL_POINTS, GL_LINES or GL_TRIANGLES),
+    else gathered by np.take (several times quicker than indexing with an array)."""
+    if at.size == len(values) and np.array_equal(at.reshape(-1), np.arange(at.size)):
+        return values.reshape(at.shape + values.shape[1:])
+    return np.take(values, at, axis=0)
+
+
+def vertex_rows(clip: np.ndarray, front: Lit, back: Lit | None, per_pixel: np.ndarray | None,
+                clip_error: np.ndarray) -> np.ndarray:
+    """(N, k) float64 the vertex rows that clipping interpolates, in this module's column layout:
+    clip coordinates (N, 4), each face's ``_face_block`` (the front's twice without a back),
+    per-pixel shading's columns where given, and the clip coordinates' error (N, 4)."""
+    return np.hstack([clip, _face_block(front), _face_block(back if back is not None else front)]
+                     + ([] if per_pixel is None else [per_pixel]) + [clip_error])
+
+
 def _face(rows: np.ndarray, use_back: bool | np.ndarray, start: int = 0) -> np.ndarray:
     """(..., FACE_COLUMNS) the front's or the back's colour columns of vertex rows (..., k):
     use_back a bool for all, or (...) bool, one a row; ``start``: the rows' columns begin at
@@ -496,7 +580,7 @@ class Pipeline:
         self.record_terms = record_terms
         #: What feedback wrote, in order: each draw's vertices (``feedback_records`` gives them one
         #: by one) and None for each glPassThrough.
-        self.feedback_sources: list[VertexRecords | None] = []
+        self.feedback_sources: list[VertexRecords | BatchRecords | None] = []
         #: Polygons the prediction culls that GL may return, facing the other way (``Facing``):
         #: each as its window coordinates (n, 3), colours (n, 4) and vertex records (droppable).
         self.optional_feedback: list[tuple[np.ndarray, np.ndarray, list[VertexRecord]]] = []
@@ -518,22 +602,23 @@ class Pipeline:
         bounds computed where ``bounds`` (None: where the context computes them).  used: the
         vertices (N,) bool whose front and whose back colours the draw reads (``_BatchFaces.used``);
         the others' colours are NaN.  None: every vertex's."""
-        eye, clip, clip_error = self.transform(vertices)
+        eye, clip = self.transform(vertices)
+        clip_error = clip_errors(vertices.positions, self.ctx.modelview, self.ctx.projection)
         return (eye, clip, clip_error, *self.lit(vertices, eye, bounds, used))
 
-    def transform(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10) and the clip
-        coordinates' rounding error (N, 4, ``clip_errors``)."""
+    def transform(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray]:
+        """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10)."""
         ctx = self.ctx
         with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
             eye = vertices.positions @ ctx.modelview.T
             clip = eye @ ctx.projection.T
-        return eye, clip, clip_errors(vertices.positions, ctx.modelview, ctx.projection)
+        return eye, clip
 
     def lit(self, vertices: Vertices, eye: np.ndarray, bounds: bool | None = None,
-            used: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[Lit, Lit | None]:
+            used: tuple[np.ndarray, np.ndarray] | None = None, front_only: bool = False) -> tuple[Lit, Lit | None]:
         """The front (and, with two-sided lighting, the back) colours of a batch's vertices, eye
-        (N, 4) their eye coordinates (§2.14.1); ``bounds`` and ``used`` as ``light`` takes them."""
+        (N, 4) their eye coordinates (§2.14.1); ``bounds`` and ``used`` as ``light`` takes them;
+        ``front_only``: the front's alone (None for the back), all that points and lines take."""
         ctx = self.ctx
         bounds = ctx.bounds if bounds is None else bounds
         colors, unspecified = vertices.colors, vertices.unspecified
@@ -560,7 +645,7 @@ class Pipeline:
 
         front = light(normals, vertices.front, None if used is None else used[0])
         back = None
-        if ctx.light_model.two_side:
+        if ctx.light_model.two_side and not front_only:
             back = light(-normals, vertices.back, None if used is None else used[1])
         # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
         used_bits = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
@@ -606,7 +691,7 @@ class Pipeline:
         prims = assemble(batch.mode, len(batch))
         if shared is not None:
             prims = prims.gathered(shared)
-        eye, clip, clip_error = self.transform(vertices)
+        eye, clip = self.transform(vertices)
         per_pixel = self.per_pixel(vertices, eye)
         plan = self.plan() if per_pixel is not None else None
         inside = inside_volume(clip)
@@ -615,9 +700,13 @@ class Pipeline:
         # module does).
         quad_from_v1 = batch.mode == enums.GL_QUADS and ctx.framebuffer.rasterizer.quad_from_v1(
             batch.elements, not np.all(inside))
+        if feedback:
+            self._feedback_draw(prims, vertices, eye, clip, per_pixel, inside, plan, quad_from_v1)
+            return
+        clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
         two_sided = ctx.is_on(enums.GL_LIGHTING) and ctx.light_model.two_side
         faces = None
-        if not feedback and plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
+        if plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
             faces = self._batch_faces(prims, clip, clip_error, inside, two_sided, quad_from_v1)
         # Only the colours some primitive reads are lit: a point's or a line's the front's alone
         # (§2.14.1: two-sided lighting is for polygons).
@@ -625,12 +714,7 @@ class Pipeline:
         if prims.kind != "polygon" and two_sided:
             used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
         front, back = self.lit(vertices, eye, used=used)
-        rows = np.hstack([clip, _face_block(front), _face_block(back if back is not None else front)]
-                         + ([] if per_pixel is None else [per_pixel])
-                         + [clip_error])
-        if feedback:
-            self._feedback_draw(prims, rows, inside, front, back, plan, quad_from_v1)
-            return
+        rows = vertex_rows(clip, front, back, per_pixel, clip_error)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
         if faces is not None:
@@ -653,51 +737,67 @@ class Pipeline:
         for window_xy in nonconvex:
             ctx.framebuffer.undefined(window_xy)
 
-    def _feedback_draw(self, prims: Primitives, rows: np.ndarray, inside: np.ndarray, front: Lit, back: Lit | None,
-                       plan: Plan | None, quad_from_v1: bool) -> None:
+    def _feedback_draw(self, prims: Primitives, vertices: Vertices, eye: np.ndarray, clip: np.ndarray,
+                       per_pixel: np.ndarray | None, inside: np.ndarray, plan: Plan | None, quad_from_v1: bool) -> None:
         """§5.3: a draw in feedback mode, its primitives in order.  Those that need no clipping
         and whose facing rounding cannot turn (every point, line, triangle and convex quad inside
         the view volume, of finite window coordinates and an area clear of 0) are written
-        together, flatshaded (§2.14.7), faced and culled (§2.14.1, §3.5.1) by masks; the rest
-        one by one (``_primitive``), between them.  rows: (N, k) the vertex rows."""
+        together straight from the vertices' arrays, flatshaded (§2.14.7), faced and culled
+        (§2.14.1, §3.5.1) by masks; the rest one by one (``_primitive``), between them, from the
+        vertex rows (``vertex_rows``, made only for them).  vertices: the draw's; eye, clip: (N, 4)
+        their eye and clip coordinates; per_pixel: per-pixel shading's columns (N, ...) or None;
+        inside: (N,) bool."""
         ctx = self.ctx
+        # Every vertex is lit (its record names its colours), a point's or a line's front alone
+        # (§2.14.1: two-sided lighting is for polygons).
+        front, back = self.lit(vertices, eye, front_only=prims.kind != "polygon")
+        # The clip coordinates' error: polygons' facing needs it; the rest only in vertex rows.
+        clip_error: np.ndarray | None = None
         n = prims.indices.shape[1]
         candidates = np.flatnonzero(inside[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
         idx = prims.indices[candidates]                                       # (C, n)
-        whole = rows[idx]                                                     # (C, n, k)
-        if ctx.shade_model == enums.GL_FLAT:      # as _primitive flatshades one
-            provoking = rows[prims.provoking[candidates]][:, None]
-            whole[..., FACES] = provoking[..., FACES]
-            whole[..., GEOMETRY.stop:CLIP_ERROR.start] = provoking[..., GEOMETRY.stop:CLIP_ERROR.start]
-        clip = whole[..., CLIP].reshape(-1, 4)
-        window = self.window(clip).reshape(len(candidates), n, 3)
-        together = np.isfinite(window).all(axis=(1, 2))
+        # The vertex whose colours each vertex takes: its own, or under GL_FLAT the provoking one's.
+        flat = ctx.shade_model == enums.GL_FLAT
+        colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) if flat else idx
+        window = self.window(clip)                                            # (N, 3)
+        finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
+        together = finite[idx].all(axis=1)
         use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
         if prims.kind == "polygon":
-            moved = self.window_errors(clip, whole[..., CLIP_ERROR].reshape(-1, 4)).reshape(len(candidates), n)
-            facing, ambiguous = self._facings(window, moved)
-            together &= ~ambiguous & (whole[..., 3] > 0).all(axis=1)
+            clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
+            corners = gathered(window, idx)                                   # (C, n, 3)
+            facing, ambiguous = self._facings(corners, self.window_errors(clip, clip_error)[idx])
+            together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
-                together &= are_convex(window[..., :2])
+                together &= are_convex(corners[..., :2])
             use_back = (back is not None) & ~facing
             drawn = ~self._culled(facing)
         done = np.zeros(len(prims), bool)
         done[candidates[together]] = True
         written = np.flatnonzero(together & drawn)            # into the candidates, in draw order
         two_sided = prims.kind == "polygon" and back is not None
+        reset = prims.reset[candidates] if prims.kind == "line" else None
 
         def write(part: np.ndarray) -> None:
-            self._emit(prims.kind, whole[part], window[part], idx[part], rows, use_back[part], use_back[part],
-                       (front, back), np.zeros(len(part), bool), np.zeros(len(part), bool), two_sided,
-                       prims.reset[candidates[part]])
+            records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided, flat)
+            assert ctx.feedback is not None
+            ctx.feedback.primitives(prims.kind, gathered(window, records.sources), gathered(clip[:, 3], records.sources),
+                                    records.colours("primary", records.colour_sources, records.faces()),
+                                    None if reset is None else reset[part])
+            self.feedback_sources.append(records)
 
         start = 0
-        for k in np.flatnonzero(~done):
-            cut = int(np.searchsorted(candidates[written], k))
-            if cut > start:
-                write(written[start:cut])
-                start = cut
-            self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, [])
+        rest = np.flatnonzero(~done)
+        if len(rest):
+            if clip_error is None:
+                clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error)
+            for k in rest:
+                cut = int(np.searchsorted(candidates[written], k))
+                if cut > start:
+                    write(written[start:cut])
+                    start = cut
+                self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, [])
         if start < len(written):
             write(written[start:])
 
@@ -1075,8 +1175,10 @@ class Pipeline:
         ctx = self.ctx
         x, y, w, h = (float(v) for v in ctx.viewport)
         near, far = ctx.depth_range
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ndc = clip[:, :3] / clip[:, 3:4]
-        return np.stack([(ndc[:, 0] + 1) * (w / 2) + x,
-                         (ndc[:, 1] + 1) * (h / 2) + y,
-                         ndc[:, 2] * ((far - near) / 2) + (near + far) / 2], axis=1)
+        window = np.empty((len(clip), 3))
+        clip_w = clip[:, 3]
+        with np.errstate(divide="ignore", invalid="ignore"):     # a column at a time: quicker in numpy
+            window[:, 0] = (clip[:, 0] / clip_w + 1) * (w / 2) + x
+            window[:, 1] = (clip[:, 1] / clip_w + 1) * (h / 2) + y
+            window[:, 2] = clip[:, 2] / clip_w * ((far - near) / 2) + (near + far) / 2
+        return window
