@@ -995,10 +995,14 @@ class Pipeline:
             else:
                 # A point's fragments all have its inputs: lit once, normal renormalized.
                 color, color_lo, color_hi = shade_fragments(plan, ctx.precision, inputs, np.zeros_like(inputs))
+        moved = self.window_errors(attrs[:, CLIP], attrs[:, CLIP_ERROR])
+        beyond = ctx.framebuffer.rasterizer.clipped_position_error()
+        if clipped and kind == "polygon" and beyond:
+            moved = moved + beyond
         return RasterPrimitive(kind=kind, window=window, clip_w=attrs[:, 3].copy(),  # type: ignore[arg-type]
                                color=color, color_lo=color_lo, color_hi=color_hi, split_free=split_free,
                                bound_only=bound_only, point_size=ctx.point_size, per_pixel=shading,
-                               position_error=self.window_errors(attrs[:, CLIP], attrs[:, CLIP_ERROR]))
+                               position_error=moved)
 
     def window_errors(self, clip: np.ndarray, error: np.ndarray) -> np.ndarray:
         """(n,) px: how far the window x and y (§2.11.1) of vertices with clip coordinates

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -975,3 +976,25 @@ def test_drawing_elements_that_repeat_is_drawing_their_vertices(mode: int) -> No
         assert np.count_nonzero(images[0][0][..., :3] != 25) > 100            # the sphere is drawn
         for shared, written_out in zip(*images):
             assert np.array_equal(shared, written_out)
+
+
+def test_a_clipped_triangle_on_a_guard_band_profile_admits_the_driver_s_own_vertices() -> None:
+    """swiftshader rasterizes a triangle the view volume cuts in x from its own vertices, snapped
+    to 1/16 px (its profile's guard_band).  The triangle (-1, -1), (1.5075, -1), (-1, 1) (window
+    (0, 0), (10.03, 0), (0, 8) in an 8 x 8 window) is clipped at x = 8 by the model; the driver
+    snaps v1 to x = 10 (160.48 sixteenths -> 160).  Red is 1 at v1 only: at centre (x, 0.5) red is
+    lambda_1 = x / 10 under the driver's snapping, as exact fractions."""
+    ctx = Context(8, 8, rasterizer="swiftshader")
+    ctx.glClear(gl.GL_COLOR_BUFFER_BIT)
+    ctx.glShadeModel(gl.GL_SMOOTH)
+    ctx.glBegin(gl.GL_TRIANGLES)
+    for x, y, red in ((-1.0, -1.0, 0.0), (1.5075, -1.0, 1.0), (-1.0, 1.0, 0.0)):
+        ctx.glColor4f(red, 0.0, 0.0, 1.0)
+        ctx.glVertex2f(x, y)
+    ctx.glEnd()
+    lo, hi = ctx.pixel_bounds(0, 0, 8, 1)
+    for i in range(7):
+        driver = round(255 * Fraction(2 * i + 1, 2) / 10)
+        assert lo[0, i, 0] <= driver <= hi[0, i, 0], (i, driver, lo[0, i, 0], hi[0, i, 0])
+    # Where the model's own 6.5 / 10.03 (165.25) and the driver's 6.5 / 10 (165.75) round apart.
+    assert round(255 * Fraction(650, 1003)) == 165 and round(255 * Fraction(13, 20)) == 166

@@ -370,3 +370,35 @@ def test_the_coverage_kernel_is_the_numpy_coverage(profile: str) -> None:
         for numpy_answer, kernel_answer in zip((covered, *band), kernel):
             assert np.array_equal(numpy_answer, kernel_answer)
         assert covered.any() and band[0].any() and not band[1].all()
+
+
+@pytest.mark.parametrize("rasterizer, lo, hi", [
+    # llvmpipe interpolates over the window coordinates: red = lambda_1 = x / 4.03 at (2.5, 0.5),
+    # 255 * 250 / 403 = 158.19 -> 158.
+    ("llvmpipe", 158, 158),
+    # SwiftShader over its vertices snapped to 1/16 px: 4.03 * 16 = 64.48 -> 64, v1 at (4, 0):
+    # red = 2.5 / 4, 159.375 -> 159.
+    ("swiftshader", 159, 159),
+])
+def test_interpolation_follows_the_profile_s_vertex_positions(rasterizer: str, lo: int, hi: int) -> None:
+    colors = [(0, 0, 0, 1), (1, 0, 0, 1), (0, 0, 0, 1)]
+    image, low, high, why = render([polygon([(0, 0), (4.03, 0), (0, 4)], colors)], rasterizer=rasterizer)
+    assert rne255(Fraction(5, 2) / Fraction(403, 100)) == 158 and rne255(Fraction(5, 8)) == 159
+    assert image[0, 2, 0] == low[0, 2, 0] == lo and high[0, 2, 0] == hi
+
+
+def test_generic_interpolation_admits_snapped_and_window_positions() -> None:
+    # The same triangle under "generic" (any 4-bit snapping, interpolated over either): both
+    # bytes above are inside its bound.
+    colors = [(0, 0, 0, 1), (1, 0, 0, 1), (0, 0, 0, 1)]
+    image, low, high, why = render([polygon([(0, 0), (4.03, 0), (0, 4)], colors)], rasterizer="generic")
+    assert low[0, 2, 0] <= 158 and high[0, 2, 0] >= 159
+
+
+def test_swiftshader_snaps_a_vertex_on_a_snapping_tie_either_way() -> None:
+    # v1 at x = 4 + 1/32, halfway between the 1/16 grid points 4 and 4 + 1/16: red = 2.5 / 4
+    # (159.375 -> 159) or 2.5 / (4 + 1/16) (156.92 -> 157), and the bound holds both.
+    colors = [(0, 0, 0, 1), (1, 0, 0, 1), (0, 0, 0, 1)]
+    image, low, high, why = render([polygon([(0, 0), (4 + 1 / 32, 0), (0, 4)], colors)], rasterizer="swiftshader")
+    assert rne255(Fraction(5, 2) / Fraction(65, 16)) == 157
+    assert low[0, 2, 0] <= 157 and high[0, 2, 0] >= 159

@@ -15,7 +15,7 @@ from .fragments import EDGE, FACING, SPLIT, Fragments, edge_identities
 from .interpolation import interpolate
 from .primitives import MAX_SPLIT_VERTICES, Polygons, candidate_triangles
 from .profiles import Target
-from .rounding import FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, rgba8_bounds
+from .rounding import FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, interpolation_vertices, rgba8_bounds
 
 
 def _box_size(extent: np.ndarray) -> np.ndarray:
@@ -94,9 +94,10 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
 
     triples, fan = candidate_triangles(n, split_free and target.bounds)
     shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
+    ix, iy, imoved = interpolation_vertices(target.rasterizer, x[p], y[p], moved[p])
     frag = interpolate(
             target,
-        x[p], y[p], z[p], clip_w[p], moved[p], color[p], triples, fan, px[p, r, c] + 0.5, py[p, r, c] + 0.5, shading
+        ix, iy, z[p], clip_w[p], imoved, color[p], triples, fan, px[p, r, c] + 0.5, py[p, r, c] + 0.5, shading
     )
     if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
         low, high = color[p, 1].min(axis=1), color[p, 2].max(axis=1)  # (F, 4) the vertex colours' hull

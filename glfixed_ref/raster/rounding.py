@@ -3,7 +3,12 @@ bounds, and vertex snapping to the sub-pixel grid (§3.5.1) with the errors it a
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from .profiles import Rasterizer
 
 #: Unit roundoff of IEEE float32, the arithmetic of the drivers' rasterizers.
 FLOAT32_ROUNDOFF = 2.0**-24
@@ -71,3 +76,21 @@ def snapped_positions(coord: np.ndarray, moved: np.ndarray, subpixel_bits: int) 
     lo, hi = np.rint((coord - error) / step), np.rint((coord + error) / step)
     return (lo + hi) * (step / 2), (hi - lo) * (step / 2)
 
+
+
+def interpolation_vertices(rasterizer: Rasterizer, x: np.ndarray, y: np.ndarray,
+                           moved: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The window x, y (px) a polygon's colours and depth are interpolated against (§3.5.1
+    eq. 3.4), and how far (px, per vertex) an implementation's may sit from them: ``x, y,
+    moved`` themselves where the driver sets up its planes from its window coordinates
+    (``Rasterizer.interpolated_at`` "window"); the midpoints of ``snapped_positions`` and their
+    half-spread where it interpolates over its snapped vertices ("snapped"); the window ones
+    within ``moved`` plus ``position_error`` where either may be ("either").  x, y, moved: the
+    same shape, the last axis a polygon's vertices."""
+    if rasterizer.interpolated_at == "window":
+        return x, y, moved
+    bits = rasterizer.subpixel_bits
+    if rasterizer.interpolated_at == "either":
+        return x, y, moved + position_error(np.maximum(np.abs(x), np.abs(y)), bits)
+    (sx, ex), (sy, ey) = snapped_positions(x, moved, bits), snapped_positions(y, moved, bits)
+    return sx, sy, np.maximum(ex, ey)
