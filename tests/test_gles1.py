@@ -282,3 +282,30 @@ def test_family_matrix_marks_where_backends_disagree() -> None:
               "spot": {"egl-llvmpipe-gles1": {"pass": 2, "skip": 1}, "angle-swiftshader": {"pass": 2}},
               "lists": {"egl-llvmpipe-gles1": {"skip": 4}, "osmesa-llvmpipe": {"pass": 4}}}
     assert _disagreeing(counts) == {"light"}
+
+
+def test_fractional_point_size_on_es(es_backend: str) -> None:
+    """Mesa's ES 1.1 draws §3.3's square of the rounded size (pass); ANGLE the square of side
+    3.6, its known deviation unrounded-point-size, which the hull of sizes 3 and 4 holds (xfail)."""
+    case = load_scene(ES_SCENES / "point-size-fraction.json")
+    record = _evaluate(case, es_backend)
+    expected = "xfail" if es_backend == "angle-swiftshader" else "pass"
+    assert record["layers"]["pixels"]["verdict"] == expected, record["layers"]["pixels"]
+
+
+def test_fractional_point_size_trigger_and_its_whole_sizes() -> None:
+    """The trigger is a point size that is not a whole number with points drawn; the alternative
+    is the scene at floor and at ceil of each such size, whole sizes untouched."""
+    from conformance.expectations import TRIGGERS, alternatives
+
+    points = ["glDrawArrays", "GL_POINTS", 0, 2]
+    trigger = TRIGGERS["fractional-point-size"]
+    assert trigger([["glPointSize", 3.6], points]) and trigger([["glPointSizex", 3 * 65536 + 32768], points])
+    assert not trigger([["glPointSize", 4.0], points]) and not trigger([["glPointSizex", 4 * 65536], points])
+    assert not trigger([["glPointSize", 3.6], ["glDrawArrays", "GL_TRIANGLES", 0, 3]])
+    scene = {"size": [8, 8], "setup": [["glPointSize", 2.0], ["glPointSize", 0.4]], "queries": [],
+             "draw": [["glPointSizex", 3 * 65536 + 39322], points]}
+    sizes = [[c for c in [*s["setup"], *s["draw"]] if str(c[0]).startswith("glPointSize")]
+             for s in alternatives.ALTERNATIVES["whole-point-sizes"].scenes(scene)]  # type: ignore[misc]
+    assert sizes == [[["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 3.0]],
+                     [["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 4.0]]]

@@ -85,6 +85,13 @@ def _wide_points(calls: Sequence[Sequence[Any]]) -> bool:
     return sized and any(c[0] in ("glBegin", "glDrawArrays", "glDrawElements") and c[1:2] == ["GL_POINTS"] for c in calls)
 
 
+def _fractional_points(calls: Sequence[Sequence[Any]]) -> bool:
+    """A point size that is not a whole number (glPointSize, or glPointSizex of other than a
+    multiple of 2^16) and points drawn."""
+    sized = any(size % 1 != 0 for size in alternatives.point_sizes(calls))
+    return sized and any(c[0] in ("glBegin", "glDrawArrays", "glDrawElements") and c[1:2] == ["GL_POINTS"] for c in calls)
+
+
 def _lit_by_position(calls: Sequence[Sequence[Any]]) -> bool:
     """Lighting enabled with a positional light or the local viewer: the eye position of a vertex
     then enters the lighting equation (VP_pli, h_i and the attenuation of §2.14.1)."""
@@ -247,6 +254,7 @@ TRIGGERS: dict[str, Callable[[Sequence[Sequence[Any]]], bool]] = {
     "back-color-material": _back_color_material,
     "back-material-in-primitive": _back_material_in_primitive,
     "wide-points": _wide_points,
+    "fractional-point-size": _fractional_points,
     "vertex-w-not-one": _vertex_w_not_one,
     "scalar-form-of-vector-pname": _scalar_form_of_vector_pname,
     "color-material-enabled-after-material": _color_material_enabled_after_material,

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
@@ -511,6 +512,30 @@ def _shifted_points(scene: Scene) -> list[Scene]:
     return scenes
 
 
+def point_sizes(calls: Sequence[Call]) -> list[float]:
+    """The sizes the glPointSize and glPointSizex calls among ``calls`` set (GLfixed: x / 2^16)."""
+    return [float(c[1]) / (65536.0 if c[0] == "glPointSizex" else 1.0) for c in calls
+            if c[0] in ("glPointSize", "glPointSizex") and len(c) > 1 and isinstance(c[1], (int, float))]
+
+
+def _whole_point_sizes(scene: Scene) -> list[Scene]:
+    """unrounded-point-size (ANGLE's ES 1.1) draws a non-antialiased point of size s as the
+    square of side s about its position, not of side round(s) (§3.3): a run of floor(s) or
+    ceil(s) centres in x and in y, the nearest to the point, by where it lies.  Those are §3.3's
+    squares of the two whole sizes about the same point, so each point lies in the hull of the
+    scene with every size s taken down to floor(s) (at least 1) and of the scene with it taken
+    up to ceil(s); whole sizes are left as they are."""
+    def resized(calls: list[Call], whole: Callable[[float], float]) -> list[Call]:
+        out = []
+        for call in calls:
+            if call[0] in ("glPointSize", "glPointSizex") and point_sizes([call]):
+                size = point_sizes([call])[0]
+                call = ["glPointSize", float(max(1.0, whole(size)))] if size % 1 else call
+            out.append(call)
+        return out
+    return [_sections(scene, lambda calls, w=w: resized(calls, w)) for w in (math.floor, math.ceil)]
+
+
 #: The client-array capabilities of GL 1.5 (§2.8): glEnableClientState's, not glEnable's.
 CLIENT_ARRAY_CAPS = frozenset({"GL_VERTEX_ARRAY", "GL_NORMAL_ARRAY", "GL_COLOR_ARRAY", "GL_INDEX_ARRAY",
                                "GL_TEXTURE_COORD_ARRAY", "GL_EDGE_FLAG_ARRAY", "GL_FOG_COORD_ARRAY",
@@ -812,6 +837,7 @@ ALTERNATIVES: dict[str, Alternative] = {
     "blend-saturate-accepted": Alternative(errors=_blend_saturate_errors, queries=_blend_saturate_queries),
     "pop-kept": Alternative(scenes=_pop_kept),
     "shifted-points": Alternative(scenes=_shifted_points),
+    "whole-point-sizes": Alternative(scenes=_whole_point_sizes),
     "client-array-cap-accepted": Alternative(scenes=_client_array_cap_scenes, errors=_client_array_cap_errors),
     "snorm-normal-array": Alternative(scenes=_snorm_normal_scenes),
 }
