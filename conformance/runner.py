@@ -313,7 +313,7 @@ def _against_alternatives(case: Case, model: ModelRun, layer: str, observed: Obs
     runs = [model, *(_scaled(run_model(decode(_for_api(alt, alternative.api or model.api), case.id), passes,
                                        shading=model.shading, rasterizer=expected.rasterizer,
                                        api=alternative.api or model.api),
-                             alternative.pixel_scale)
+                             alternative.scale_for(case.scene))
                      for alternative in free if alternative.scenes for alt in alternative.scenes(case.scene))]
     if layer == "queries":
         queries = list(model.observation.queries)
@@ -352,7 +352,7 @@ def _judge_point_alternatives(case: Case, point_model: ModelRun, layer: LayerRes
             if points is not None:
                 runs.append(_scaled(run_model(decode(points, case.id), ("pixels",), shading=point_model.shading,
                                               rasterizer=expected.rasterizer, api=alternative.api or point_model.api),
-                                    alternative.pixel_scale))
+                                    alternative.scale_for(case.scene)))
     hull = hull_run(runs) if len(runs) > 1 else None
     if hull is None:
         return

@@ -309,3 +309,26 @@ def test_fractional_point_size_trigger_and_its_whole_sizes() -> None:
              for s in alternatives.ALTERNATIVES["whole-point-sizes"].scenes(scene)]  # type: ignore[misc]
     assert sizes == [[["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 3.0]],
                      [["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 4.0]]]
+
+
+def test_unclamped_vertex_colours_divides_by_a_power_of_two_above_the_scene_s_peak() -> None:
+    """unclamped-vertex-colours divides the light colours by 4, or by the least power of two above
+    the largest unclamped colour the model lights a vertex with: rescale/mixed-rescale-smooth's
+    rescaled normals (length 3 before GL_RESCALE_NORMAL's factor) light one to 268.4 (512);
+    attenuation/quadratic-distance-0.5-smooth's peak, 3.2, keeps 4.  The peak comes from the
+    point scene, whose glPushMatrix (a name ending in x like a fixed-point form's) it runs."""
+    from conformance.expectations import alternatives
+
+    scales = {}
+    for case_id in ("rescale/mixed-rescale-smooth", "attenuation/quadratic-distance-0.5-smooth"):
+        es, _ = to_gles1(copy.deepcopy(_case(case_id).scene))
+        assert es is not None
+        scales[case_id] = alternatives.unclamped_scale(es)
+        divided = alternatives.ALTERNATIVES["unclamped-vertex-colours"].scenes(es)  # type: ignore[misc]
+        assert len(divided) == 1
+    assert scales == {"rescale/mixed-rescale-smooth": 512.0, "attenuation/quadratic-distance-0.5-smooth": 4.0}
+    es, _ = to_gles1(copy.deepcopy(_case("rescale/mixed-rescale-smooth").scene))
+    assert es is not None
+    points, _ = points_scene(es)
+    assert points is not None and any(c[0] == "glPushMatrix" for c in [*points["setup"], *points["draw"]])
+    assert 268 < alternatives.unclamped_peak(es) < 269

@@ -280,7 +280,8 @@ def test_a_back_material_between_begin_and_end_is_mesas_known_deviation(face: st
     ([["glEnable", "GL_LIGHTING"], ["glVertex4f", 0, 0, 0, 2]], "lighting-enabled"),
     ([["glEnable", "GL_LIGHTING"], ["glLightfv", "GL_LIGHT0", "GL_POSITION", [0, 0, 1, 1]], ["glVertex4fv", [0, 0, 0, 1]]],
      "lighting-enabled"),
-    ([["glPointSize", 2.5]], "wide-points"),
+    ([["glPointSize", 2.5]], ["wide-points", "fractional-point-size"]),
+    ([["glPointSize", 3.0]], "wide-points"),
     ([["glMaterialfv", "GL_FRONT", "GL_SPECULAR", [0.5, 0.5, 0.5, 1]], ["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.5]],
      "zero-shininess-attenuated"),
     ([["glLightf", "GL_LIGHT0", "GL_LINEAR_ATTENUATION", 0.5]], None),
@@ -339,9 +340,10 @@ def test_rasterizer_profiles_of_the_backends() -> None:
     """The measured drivers' pixel predictions follow their profiles; a backend the project has
     not measured (a GPU through egl-device) gets the generic one, whose bounds assume the least
     sub-pixel precision GL allows (4 bits), not llvmpipe's exact 8-bit snapping."""
-    profiles = {b: expectations.load(b).rasterizer for b in ("osmesa-llvmpipe", "egl-llvmpipe", "osmesa-softpipe", "egl-device")}
+    profiles = {b: expectations.load(b).rasterizer for b in ("osmesa-llvmpipe", "egl-llvmpipe", "osmesa-softpipe", "egl-device",
+                                                              "egl-llvmpipe-gles1", "angle-swiftshader")}
     assert profiles == {"osmesa-llvmpipe": "llvmpipe", "egl-llvmpipe": "llvmpipe", "osmesa-softpipe": "softpipe",
-                        "egl-device": "generic"}
+                        "egl-device": "generic", "egl-llvmpipe-gles1": "llvmpipe", "angle-swiftshader": "swiftshader"}
     assert RASTERIZERS["generic"].subpixel_bits == 4 and not RASTERIZERS["generic"].exact_snapping
 
 

@@ -24,10 +24,13 @@ from __future__ import annotations
 
 import copy
 import itertools
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
+
+import numpy as np
 
 #: An emission that the clamp of §2.14.8 takes to 1 (and its negative to 0) whatever the other
 #: terms are (each is at most a few units: colours and factors of [0, 1] times 8 lights).
@@ -52,9 +55,14 @@ class Alternative:
     #: The model profile the scenes run in (``Context(api=...)``), where it is not the case's own:
     #: "gl" for an ES deviation that GL 1.5 state expresses and ES 1.1 has no call for.
     api: str | None = None
-    #: Where the scenes light with colours divided by this factor: the pixel bounds of their
-    #: runs are multiplied back by it (each bound widened by its own rounding) before the hull.
-    pixel_scale: float | None = None
+    #: Where the scenes light with colours divided by this factor (or by this function of the
+    #: case's scene): the pixel bounds of their runs are multiplied back by it (each bound
+    #: widened by its own rounding) before the hull.
+    pixel_scale: float | Callable[[Scene], float] | None = None
+
+    def scale_for(self, scene: Scene) -> float | None:
+        """``pixel_scale`` for the case whose scene is ``scene``."""
+        return self.pixel_scale(scene) if callable(self.pixel_scale) else self.pixel_scale
 
 
 def is_vertex(call: Sequence[Any]) -> bool:
@@ -644,27 +652,74 @@ def _snorm_normal_scenes(scene: Scene) -> list[Scene]:
 #: ES 1.1 calls and the GL 1.5 calls they equal (``conformance.gles1`` made the first from the second).
 _DESKTOP_FORMS = {"glOrthof": "glOrtho", "glFrustumf": "glFrustum", "glDepthRangef": "glDepthRange",
                   "glClearDepthf": "glClearDepth"}
-_ES_ONLY_SUFFIXES = ("x", "xv")
 
 
-#: The factor unclamped-vertex-colours divides the light colours by: vertex colours up to it
-#: survive the clamp of §2.14.8 in the divided scene.
+def _unconverted_fixed_form(call: Sequence[Any]) -> bool:
+    """A fixed-point call (OES_fixed_point: a name ending in x or xv, not glPushMatrix or
+    glPopMatrix) that ``_float_form`` has no float form for."""
+    name = str(call[0])
+    return name.endswith(("x", "xv")) and not name.endswith("Matrix") and name not in _FIXED_FORMS
+
+
+#: The least factor unclamped-vertex-colours divides the light colours by: vertex colours up to
+#: it survive the clamp of §2.14.8 in the divided scene.
 UNCLAMPED_SCALE = 4.0
 _LIGHT_COLORS = ("GL_AMBIENT", "GL_DIFFUSE", "GL_SPECULAR")
+_UNCLAMPED_SCALES: dict[str, float] = {}
+
+
+def unclamped_peak(scene: Scene) -> float:
+    """The largest red, green or blue that lighting gives a vertex of ``scene`` (an ES 1.1 scene)
+    before §2.14.8's clamp: the emission, the light-model ambient term and every light's
+    attenuated, spotlit terms (§2.14.1) of each vertex's record, the vertices lit in GL 1.5 as
+    the points of the scene's point scene (``conformance.gles1.points_scene``: every vertex of
+    every draw, inside the view volume or not, lit as drawn); 0 where there is no point scene."""
+    from ..gles1 import points_scene
+    from ..model import run_model
+    from ..scene import decode
+
+    points, _ = points_scene(scene)
+    if points is None or any(_unconverted_fixed_form(c) for c in [*points["setup"], *points["draw"]]):
+        return 0.0
+    run = run_model(decode(_sections(points, lambda calls: [_float_form(c) for c in calls]), "peak"), ("feedback",))
+    peak = 0.0
+    for record in run.vertex_records:
+        lit = None if record is None else record.lit
+        if lit is None or lit.emission is None or lit.scene_ambient is None:
+            continue
+        k = record.row  # type: ignore[union-attr]
+        total = lit.emission[k] + lit.scene_ambient[k] + sum(
+            (t.attenuation[k] * t.spot[k] * (t.ambient[k] + t.diffuse[k] + t.specular[k]) for t in lit.terms),
+            start=np.zeros(4))
+        peak = max(peak, float(np.max(total[:3])))
+    return peak
+
+
+def unclamped_scale(scene: Scene) -> float:
+    """The factor unclamped-vertex-colours divides ``scene``'s light colours by: UNCLAMPED_SCALE,
+    or the least power of two at or above ``unclamped_peak`` where that is larger, so that every
+    vertex's colour survives the clamp in the divided scene (a power of two divides and
+    multiplies back exactly).  The multiplied-back bound is the divided scene's byte times the
+    factor: a factor of 512 leaves a pixel either 255 or free."""
+    key = json.dumps(scene, sort_keys=True)
+    if key not in _UNCLAMPED_SCALES:
+        peak = unclamped_peak(scene)
+        _UNCLAMPED_SCALES[key] = UNCLAMPED_SCALE if peak <= UNCLAMPED_SCALE else 2.0 ** math.ceil(math.log2(peak))
+    return _UNCLAMPED_SCALES[key]
 
 
 def _unclamped_vertex_colours(scene: Scene) -> list[Scene]:
     """unclamped-vertex-colours (Mesa's ES 1.1) interpolates the lit colours before clamping
     them (clamping per fragment).  Every lit term is a light colour, the light-model ambient or
     the emission times factors the scene leaves alone (§2.14.1), so the scene with those divided
-    by UNCLAMPED_SCALE lights each vertex with c / UNCLAMPED_SCALE, unclamped where c is below
-    UNCLAMPED_SCALE; its pixel bound, multiplied back (``Alternative.pixel_scale``, the runner),
-    bounds clamp(interpolated c).  Run in GL 1.5 (``api="gl"``, the ES forms taken to their
+    by ``unclamped_scale`` (UNCLAMPED_SCALE, or more where the model lights a vertex higher) lights
+    each vertex with c divided by it, unclamped; its pixel bound, multiplied back
+    (``Alternative.pixel_scale``, the runner), bounds clamp(interpolated c).  Run in GL 1.5 (``api="gl"``, the ES forms taken to their
     float forms).  None where a fixed-point form has no float form here."""
     calls = [*scene["setup"], *scene["draw"]]
-    if any(str(c[0]).endswith(_ES_ONLY_SUFFIXES) and str(c[0]) not in _FIXED_FORMS for c in calls):
+    if any(_unconverted_fixed_form(c) for c in calls):
         return []
-    k = UNCLAMPED_SCALE
+    k = unclamped_scale(scene)
 
     def divided(rgba: list[Any]) -> list[Any]:
         return [v / k for v in rgba[:3]] + list(rgba[3:])
@@ -826,7 +881,8 @@ ALTERNATIVES: dict[str, Alternative] = {
     "constant-blend-factor-accepted": Alternative(errors=_constant_blend_errors, queries=_constant_blend_queries),
     "alpha-ref-unclamped": Alternative(queries=_alpha_ref_queries),
     "one-sided-lighting": Alternative(scenes=_one_sided),
-    "unclamped-vertex-colours": Alternative(scenes=_unclamped_vertex_colours, api="gl", pixel_scale=UNCLAMPED_SCALE),
+    "unclamped-vertex-colours": Alternative(scenes=_unclamped_vertex_colours, api="gl",
+                                            pixel_scale=unclamped_scale),
     "free-w-vertices": Alternative(scenes=_free_w_vertices),
     "free-specular": Alternative(scenes=_free_specular),
     "kept-material": Alternative(scenes=_kept_material),
