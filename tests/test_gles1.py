@@ -282,3 +282,53 @@ def test_family_matrix_marks_where_backends_disagree() -> None:
               "spot": {"egl-llvmpipe-gles1": {"pass": 2, "skip": 1}, "angle-swiftshader": {"pass": 2}},
               "lists": {"egl-llvmpipe-gles1": {"skip": 4}, "osmesa-llvmpipe": {"pass": 4}}}
     assert _disagreeing(counts) == {"light"}
+
+
+def test_fractional_point_size_on_es(es_backend: str) -> None:
+    """Mesa's ES 1.1 draws §3.3's square of the rounded size (pass); ANGLE the square of side
+    3.6, its known deviation unrounded-point-size, which the hull of sizes 3 and 4 holds (xfail)."""
+    case = load_scene(ES_SCENES / "point-size-fraction.json")
+    record = _evaluate(case, es_backend)
+    expected = "xfail" if es_backend == "angle-swiftshader" else "pass"
+    assert record["layers"]["pixels"]["verdict"] == expected, record["layers"]["pixels"]
+
+
+def test_fractional_point_size_trigger_and_its_whole_sizes() -> None:
+    """The trigger is a point size that is not a whole number with points drawn; the alternative
+    is the scene at floor and at ceil of each such size, whole sizes untouched."""
+    from conformance.expectations import TRIGGERS, alternatives
+
+    points = ["glDrawArrays", "GL_POINTS", 0, 2]
+    trigger = TRIGGERS["fractional-point-size"]
+    assert trigger([["glPointSize", 3.6], points]) and trigger([["glPointSizex", 3 * 65536 + 32768], points])
+    assert not trigger([["glPointSize", 4.0], points]) and not trigger([["glPointSizex", 4 * 65536], points])
+    assert not trigger([["glPointSize", 3.6], ["glDrawArrays", "GL_TRIANGLES", 0, 3]])
+    scene = {"size": [8, 8], "setup": [["glPointSize", 2.0], ["glPointSize", 0.4]], "queries": [],
+             "draw": [["glPointSizex", 3 * 65536 + 39322], points]}
+    sizes = [[c for c in [*s["setup"], *s["draw"]] if str(c[0]).startswith("glPointSize")]
+             for s in alternatives.ALTERNATIVES["whole-point-sizes"].scenes(scene)]  # type: ignore[misc]
+    assert sizes == [[["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 3.0]],
+                     [["glPointSize", 2.0], ["glPointSize", 1.0], ["glPointSize", 4.0]]]
+
+
+def test_unclamped_vertex_colours_divides_by_a_power_of_two_above_the_scene_s_peak() -> None:
+    """unclamped-vertex-colours divides the light colours by 4, or by the least power of two above
+    the largest unclamped colour the model lights a vertex with: rescale/mixed-rescale-smooth's
+    rescaled normals (length 3 before GL_RESCALE_NORMAL's factor) light one to 268.4 (512);
+    attenuation/quadratic-distance-0.5-smooth's peak, 3.2, keeps 4.  The peak comes from the
+    point scene, whose glPushMatrix (a name ending in x like a fixed-point form's) it runs."""
+    from conformance.expectations import alternatives
+
+    scales = {}
+    for case_id in ("rescale/mixed-rescale-smooth", "attenuation/quadratic-distance-0.5-smooth"):
+        es, _ = to_gles1(copy.deepcopy(_case(case_id).scene))
+        assert es is not None
+        scales[case_id] = alternatives.unclamped_scale(es)
+        divided = alternatives.ALTERNATIVES["unclamped-vertex-colours"].scenes(es)  # type: ignore[misc]
+        assert len(divided) == 1
+    assert scales == {"rescale/mixed-rescale-smooth": 512.0, "attenuation/quadratic-distance-0.5-smooth": 4.0}
+    es, _ = to_gles1(copy.deepcopy(_case("rescale/mixed-rescale-smooth").scene))
+    assert es is not None
+    points, _ = points_scene(es)
+    assert points is not None and any(c[0] == "glPushMatrix" for c in [*points["setup"], *points["draw"]])
+    assert 268 < alternatives.unclamped_peak(es) < 269
