@@ -28,6 +28,8 @@ from xml.etree import ElementTree
 
 import numpy as np
 
+from glfixed_ref.evaluate import REASON_UNDEFINED
+
 from . import expectations
 from .backends import BACKENDS
 from .compare import (
@@ -284,7 +286,10 @@ def _judge_alternatives(case: Case, model: ModelRun, layers: dict[str, LayerResu
             continue
         judged = _against_alternatives(case, model, name, observed, deviations, expected)
         names = ", ".join(d.name for d in deviations)
-        if judged is not None and judged.verdict in ("pass", "ambiguous", "xfail"):
+        # undefined: every vertex the spec defines lies within the alternative's bounds, and the
+        # others are the spec's own undefined ones (an array draw's unspecified current colour,
+        # §2.8, tracked by a material, §2.14.3): the deviation explains what failed.
+        if judged is not None and judged.verdict in ("pass", "ambiguous", "undefined", "xfail"):
             layer.reason = (f"known deviation {names}: {'; '.join(d.observed for d in deviations)} "
                             f"(frees: {' '.join(d.frees for d in deviations)}) ({layer.reason})")
             layer.verdict = "xfail"
@@ -331,8 +336,19 @@ def _against_alternatives(case: Case, model: ModelRun, layer: str, observed: Obs
     if layer == "vertices":
         exact = [d.alternative for d in expected.matching(case, "vertices") if d.alternative
                  and d.alternative not in ALTERNATIVES]
-        return compare_vertices(hull, observed, exact)
+        judged = compare_vertices(hull, observed, exact)
+        if judged.verdict == "undefined" and _undefined(hull) != _undefined(model):
+            # A vertex the spec defines that only an alternative's scene leaves undefined is
+            # still judged: the deviation frees its channels, not the whole colour.
+            return replace(judged, verdict="fail", reason="the alternative leaves vertices undefined that the spec "
+                                                          "defines")
+        return judged
     return compare_pixels(hull, observed)[0]
+
+
+def _undefined(run: ModelRun) -> list[bool]:
+    """Whether each feedback vertex of ``run`` (and each of its optional ones) is REASON_UNDEFINED."""
+    return [bool(r.reasons & REASON_UNDEFINED) for r in [*run.vertex_records, *run.optional_records] if r is not None]
 
 
 def _judge_point_alternatives(case: Case, point_model: ModelRun, layer: LayerResult, observed: Observation,

@@ -442,6 +442,28 @@ def test_an_undefined_vertex_leaves_the_others_judged(tmp_path: Path) -> None:
 
 
 @pytest.mark.gl
+def test_a_known_deviation_beside_undefined_vertices_is_the_known_deviation(tmp_path: Path) -> None:
+    """glColorMaterial(GL_BACK, GL_AMBIENT_AND_DIFFUSE), two-sided lighting, light 0's defaults:
+    a back-facing triangle from a colour array (0.2, 0.6, 0.4, 1) with n = (0, 0, -1), lit with
+    -n (§2.14.1): n.VP = 1, so its colour is 0.2 · c + 1 · c = (0.24, 0.72, 0.48), alpha the
+    diffuse's 1.  The array draw leaves the current colour, and with it the tracked back material,
+    unspecified (§2.8; §2.14.3), so the next triangle's colours are undefined.  llvmpipe's first
+    triangle is the known deviation back-color-material (green and blue wrong, red right); the
+    undefined ones beside it leave the layer the known deviation, not a failure."""
+    case = load_scene(ROOT / "tests" / "data" / "back-color-material-after-array-draw.json")
+    model = run_model(decode(case.scene, case.id))
+    np.testing.assert_allclose(model.observation.feedback[0].vertices[:, 3:], [[0.24, 0.72, 0.48, 1.0]] * 3, atol=1e-6)
+    undefined = [bool(r.reasons & REASON_UNDEFINED) for r in model.vertex_records if r is not None]
+    assert undefined == [False] * 3 + [True] * 3
+    results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
+    (record,) = results["cases"]
+    vertices = record["layers"]["vertices"]
+    assert vertices["verdict"] == "xfail", record["reason"]
+    assert "known deviation back-color-material" in vertices["reason"]
+    assert "3 of 6 vertex colours outside the model's bound" in vertices["reason"]
+
+
+@pytest.mark.gl
 def test_slivers_llvmpipe_culls_otherwise_than_the_model_pass(tmp_path: Path) -> None:
     """§3.5.1: a polygon's facing is the sign of its window area, which float32 rounding decides
     for a sliver.  In this scene (random scene 23000's, ``--dense``) llvmpipe returns two slivers
