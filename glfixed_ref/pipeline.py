@@ -526,10 +526,14 @@ class Pipeline:
         back = None
         if ctx.light_model.two_side:
             back = light(-normals, vertices.back, None if used is None else used[1])
-        # An unspecified normal reaches every lit colour; an unspecified colour, a tracked material.
-        used_bits = UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if ctx.is_on(enums.GL_COLOR_MATERIAL) else 0)
-        front = _unspecified(front, (unspecified & used_bits) != 0)
-        back = None if back is None else _unspecified(back, (unspecified & used_bits) != 0)
+        # An unspecified normal reaches every lit colour; an unspecified colour, the colours of a
+        # face whose material tracks it (§2.14.3: glColorMaterial's face; the glColorMaterial
+        # page: "the lighting material state specified by face and mode is also indeterminate").
+        tracked = ctx.color_material.faces() if ctx.is_on(enums.GL_COLOR_MATERIAL) else ()
+        def used(face: int) -> int:
+            return UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if face in tracked else 0)
+        front = _unspecified(front, (unspecified & used(0)) != 0)
+        back = None if back is None else _unspecified(back, (unspecified & used(1)) != 0)
         return front, back
 
     def normals(self, vertices: Vertices) -> np.ndarray:

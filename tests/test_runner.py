@@ -447,20 +447,23 @@ def test_a_known_deviation_beside_undefined_vertices_is_the_known_deviation(tmp_
     a back-facing triangle from a colour array (0.2, 0.6, 0.4, 1) with n = (0, 0, -1), lit with
     -n (§2.14.1): n.VP = 1, so its colour is 0.2 · c + 1 · c = (0.24, 0.72, 0.48), alpha the
     diffuse's 1.  The array draw leaves the current colour, and with it the tracked back material,
-    unspecified (§2.8; §2.14.3), so the next triangle's colours are undefined.  llvmpipe's first
-    triangle is the known deviation back-color-material (green and blue wrong, red right); the
-    undefined ones beside it leave the layer the known deviation, not a failure."""
+    unspecified (§2.8; §2.14.3), so the next, back-facing triangle's colours are undefined; the
+    front material tracks nothing, so the last, front-facing triangle's are defined: the default
+    front material and light 0, 0.2 · 0.2 + 0.8 · 1 = 0.84, alpha 1.  llvmpipe's first triangle
+    is the known deviation back-color-material (green and blue wrong, red right); the undefined
+    ones beside it leave the layer the known deviation, not a failure."""
     case = load_scene(ROOT / "tests" / "data" / "back-color-material-after-array-draw.json")
     model = run_model(decode(case.scene, case.id))
     np.testing.assert_allclose(model.observation.feedback[0].vertices[:, 3:], [[0.24, 0.72, 0.48, 1.0]] * 3, atol=1e-6)
+    np.testing.assert_allclose(model.observation.feedback[2].vertices[:, 3:], [[0.84, 0.84, 0.84, 1.0]] * 3, atol=1e-6)
     undefined = [bool(r.reasons & REASON_UNDEFINED) for r in model.vertex_records if r is not None]
-    assert undefined == [False] * 3 + [True] * 3
+    assert undefined == [False] * 3 + [True] * 3 + [False] * 3
     results = run([case], RunConfig(backends=["osmesa-llvmpipe"], out=tmp_path, jobs=1))
     (record,) = results["cases"]
     vertices = record["layers"]["vertices"]
     assert vertices["verdict"] == "xfail", record["reason"]
     assert "known deviation back-color-material" in vertices["reason"]
-    assert "3 of 6 vertex colours outside the model's bound" in vertices["reason"]
+    assert "3 of 9 vertex colours outside the model's bound" in vertices["reason"]
 
 
 @pytest.mark.gl
