@@ -530,10 +530,10 @@ class Pipeline:
         # face whose material tracks it (§2.14.3: glColorMaterial's face; the glColorMaterial
         # page: "the lighting material state specified by face and mode is also indeterminate").
         tracked = ctx.color_material.faces() if ctx.is_on(enums.GL_COLOR_MATERIAL) else ()
-        def used(face: int) -> int:
+        def reaching(face: int) -> int:
             return UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if face in tracked else 0)
-        front = _unspecified(front, (unspecified & used(0)) != 0)
-        back = None if back is None else _unspecified(back, (unspecified & used(1)) != 0)
+        front = _unspecified(front, (unspecified & reaching(0)) != 0)
+        back = None if back is None else _unspecified(back, (unspecified & reaching(1)) != 0)
         return front, back
 
     def normals(self, vertices: Vertices) -> np.ndarray:
