@@ -363,7 +363,7 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
                   _flat(colours), shininess, *arguments, _flat(primary[rows]), _flat(secondary[rows]),
                   nonfinite[rows])
         first, *others = _ranges(len(nonfinite[rows]))
-        pending = [_pool().submit(run, *inputs, *bounds) for bounds in others]
+        pending = [pool().submit(run, *inputs, *bounds) for bounds in others]
         run(*inputs, *first)
         for done in pending:
             done.result()
@@ -390,7 +390,7 @@ def threads() -> int:
 
 
 @lru_cache(maxsize=1)
-def _pool() -> ThreadPoolExecutor:
+def pool() -> ThreadPoolExecutor:
     """The threads that run all but the first range of a call (the caller runs that one)."""
     return ThreadPoolExecutor(max_workers=max(1, threads() - 1), thread_name_prefix="glfixed-kernel")
 

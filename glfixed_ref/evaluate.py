@@ -20,7 +20,7 @@ from typing import Any, cast
 import numpy as np
 
 from .plan import LightProgram, LightUniforms, Plan
-from .tiers import Tier, tier_of
+from .tiers import Tier, numba_imports, tier_of
 from .tiers import engine as engine_of
 
 #: Relative error of one basic floating-point operation of a conforming implementation: two
@@ -199,10 +199,18 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
 
         nonfinite = compiled.light(plan, eye, normal, material, lit.primary, lit.secondary, not precision.exact)
         if bounds:
-            for rows in chunks:
+            def bound(rows: slice) -> None:
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
                 _bound_chunk(plan, eye64, np.asarray(normal[rows], dtype=np.float64), _points(eye64),
                              material.take(rows), nonfinite[rows], lit, rows)
+            # The chunks on every core, this thread taking every threads()-th: each writes rows
+            # of its own (bounds_kernel releases the GIL).
+            share = compiled.threads()
+            pending = [compiled.pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
+            for rows in chunks[::share]:
+                bound(rows)
+            for done in pending:
+                done.result()
         return lit
     chunk_terms = [_light_chunk(plan, eye[rows], normal[rows], material.take(rows),
                                 precision, bounds, terms, lit, rows) for rows in chunks]
@@ -338,9 +346,16 @@ def _bound_chunk(plan: Plan, eye64: np.ndarray, normal64: np.ndarray, v3: np.nda
                  material: MaterialArrays, nonfinite: np.ndarray, out: Lit, rows: slice) -> None:
     """Fill the ``rows`` of ``out``'s bounds and reasons for C vertices: eye64 (C, 4), normal64
     (C, 3) and their points v3 (C, 3), float64; nonfinite (C,): where the
-    tier's unclamped colour was NaN or infinite (undefined, as non-finite inputs are)."""
+    tier's unclamped colour was NaN or infinite (undefined, as non-finite inputs are).  By
+    ``_Bounds``, or where numba imports by its engine ``bounds_kernel``, bitwise the same."""
     program = plan.program
     reasons = out.reasons[rows]
+    if numba_imports():
+        from . import bounds_kernel
+
+        (out.primary_lo[rows], out.primary_hi[rows], out.secondary_lo[rows], out.secondary_hi[rows]) = (
+            bounds_kernel.run(plan, eye64, normal64, v3, material, nonfinite, reasons))
+        return
     acc = _Bounds(eye64.shape[0], *_bounds_base(plan, material), True)
     undefined = nonfinite | ~np.all(np.isfinite(eye64), axis=1) | ~np.all(np.isfinite(normal64), axis=1)
     for prog, uni in zip(program.lights, plan.lights):

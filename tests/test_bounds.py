@@ -537,3 +537,34 @@ def test_unit_error_bounds_the_turn_of_a_moved_vector() -> None:
     assert np.all(turn <= unit_error(np.linalg.norm(d, axis=1), length) + 1e-15)   # float64 rounding of turn
     tangent = 2 * np.sin(np.arcsin(0.6) / 2)
     assert tangent == pytest.approx(0.632455532, rel=1e-9) and tangent < 0.75
+
+
+def _both_engines_of_the_bounds(scene: Scene) -> None:
+    """The lighting bounds and reasons of ``scene`` by numba's engine (``bounds_kernel``) and by
+    numpy's (``_Bounds``), each face: bitwise the same."""
+    pytest.importorskip("numba")
+    from glfixed_ref import evaluate as evaluate_module
+
+    for material, normals in scene.faces():
+        with_kernel = evaluate(scene, material, normals, np.float64)
+        original = evaluate_module.numba_imports
+        evaluate_module.numba_imports = lambda: False      # type: ignore[assignment]
+        try:
+            with_numpy = evaluate(scene, material, normals, np.float64)
+        finally:
+            evaluate_module.numba_imports = original        # type: ignore[assignment]
+        for name in ("primary_lo", "primary_hi", "secondary_lo", "secondary_hi", "reasons"):
+            a, b = getattr(with_numpy, name), getattr(with_kernel, name)
+            assert a.dtype == b.dtype and np.array_equal(a.view(np.uint8), b.view(np.uint8)), name
+
+
+@FAST
+@given(scenes())
+def test_the_bounds_kernel_is_the_numpy_bounds(scene: Scene) -> None:
+    _both_engines_of_the_bounds(scene)
+
+
+@pytest.mark.parametrize("name", sorted(bounds_regressions.CASES))
+def test_the_bounds_kernel_is_the_numpy_bounds_on_the_regressions(name: str) -> None:
+    lights, model, material, vertices, normals = bounds_regressions.CASES[name]()
+    _both_engines_of_the_bounds(Scene(lights, model, material, material, vertices, normals))
