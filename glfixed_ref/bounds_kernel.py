@@ -34,25 +34,11 @@ from .evaluate import (
     REASON_UNDEFINED,
     REASON_ZERO_POW,
 )
+from .kernel_math import clamp, maximum, minimum
 
 #: Columns of a light's flags.
 POSITIONAL, SPOT, ATTENUATED, SPECULAR, NO_DIRECTION = range(5)
 _LARGEST = np.finfo(np.float64).max
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _minimum(a: float, b: float) -> float:
-    return a if (a <= b or a != a) else b
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _maximum(a: float, b: float) -> float:
-    return a if (a >= b or a != a) else b
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _clamp(c: float) -> float:
-    return _minimum(_maximum(c, 0.0), 1.0)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -74,8 +60,8 @@ def _power_interval(lo: float, hi: float, y: float) -> tuple[float, float]:
         plo, phi = (0.0 if lo <= 0 else 1.0), 1.0
     else:
         plo, phi = np.power(lo, y), np.power(hi, y)
-    log_mag = abs(y * np.log2(_maximum(hi, 1e-300)))
-    rel = POW_EPS_EXP + POW_EPS_LOG * _minimum(log_mag, 1e6) + POW_EPS_ABS * abs(y)
+    log_mag = abs(y * np.log2(maximum(hi, 1e-300)))
+    rel = POW_EPS_EXP + POW_EPS_LOG * minimum(log_mag, 1e6) + POW_EPS_ABS * abs(y)
     return plo * (1 - rel), phi * (1 + rel)
 
 
@@ -83,7 +69,7 @@ def _power_interval(lo: float, hi: float, y: float) -> tuple[float, float]:
 def _unit_error(error: float, length: float) -> float:
     """``evaluate.unit_error`` of one value."""
     r = error / length
-    return r / np.sqrt(_maximum(1 - r * r, 0.0)) if r < 1 else np.inf
+    return r / np.sqrt(maximum(1 - r * r, 0.0)) if r < 1 else np.inf
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -101,6 +87,15 @@ def _direction(flags: Any, position: Any, v3: Any, i: int, vp: Any) -> float:
     distance = _norm3(dx, dy, dz)
     vp[0], vp[1], vp[2] = dx / distance, dy / distance, dz / distance
     return distance
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _half_vector(vp: Any, v3: Any, i: int, local_viewer: bool) -> tuple[float, float, float]:
+    """h = VP + unit(-V) of vertex i with a local viewer, VP + (0, 0, 1) without (``half_vector``)."""
+    if local_viewer:
+        length = _norm3(-v3[i, 0], -v3[i, 1], -v3[i, 2])
+        return vp[0] + -v3[i, 0] / length, vp[1] + -v3[i, 1] / length, vp[2] + -v3[i, 2] / length
+    return vp[0] + 0.0, vp[1] + 0.0, vp[2] + 1.0
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -126,11 +121,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             distance = _direction(flags[k], position[k], v3, i, vp)
             cond = (position_norm[k] + _norm3(v3[i, 0], v3[i, 1], v3[i, 2])) / distance if flags[k, POSITIONAL] else 0.0
             dir_err = OP_EPS * (4 + cond)
-            if local_viewer:
-                length = _norm3(-v3[i, 0], -v3[i, 1], -v3[i, 2])
-                hx, hy, hz = vp[0] + -v3[i, 0] / length, vp[1] + -v3[i, 1] / length, vp[2] + -v3[i, 2] / length
-            else:
-                hx, hy, hz = vp[0] + 0.0, vp[1] + 0.0, vp[2] + 1.0
+            hx, hy, hz = _half_vector(vp, v3, i, local_viewer)
             h_len = _norm3(hx, hy, hz)
             if not (h_len > dir_err + 8 * OP_EPS) or np.power(n_len * (1 + 2.0**-10), shininess[i]) > 2.0**32:
                 black[k] = True
@@ -156,7 +147,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             light_undefined = False
             if positional:
                 cond = (position_norm[k] + v_len) / distance
-                light_undefined |= not distance > _maximum(4 * OP_EPS * (position_norm[k] + v_len), 2.0**-60)
+                light_undefined |= not distance > maximum(4 * OP_EPS * (position_norm[k] + v_len), 2.0**-60)
             else:
                 cond = 0.0
             dir_err = OP_EPS * (4 + cond)
@@ -176,7 +167,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                 light_undefined = True
             if flags[k, SPOT]:
                 sd = spot_direction[k]
-                x = _maximum(-((vp[0] * sd[0] + vp[2] * sd[2]) + vp[1] * sd[1]), 0.0)
+                x = maximum(-((vp[0] * sd[0] + vp[2] * sd[2]) + vp[1] * sd[1]), 0.0)
                 x_err = dir_err + 4 * OP_EPS
                 cos_err = 2 * OP_EPS
                 inside_sure = x - x_err > cos_cutoff[k] + cos_err
@@ -184,7 +175,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                 boundary = not inside_sure and not outside_sure
                 if boundary:
                     reasons[i] |= REASON_CUTOFF
-                p_lo, p_hi = _power_interval(_maximum(x - x_err, 0.0), x + x_err, spot_exponent[k])
+                p_lo, p_hi = _power_interval(maximum(x - x_err, 0.0), x + x_err, spot_exponent[k])
                 if boundary and spot_exponent[k] == 0 and x - x_err <= 0:
                     reasons[i] |= REASON_ZERO_POW
                 spot_lo = p_lo if inside_sure else 0.0
@@ -192,22 +183,18 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             else:
                 spot_lo = spot_hi = 1.0
             ndv = (normal[i, 0] * vp[0] + normal[i, 2] * vp[2]) + normal[i, 1] * vp[1]
-            diff_lo, diff_hi = _maximum(ndv - dot_err, 0.0), _maximum(ndv + dot_err, 0.0)
+            diff_lo, diff_hi = maximum(ndv - dot_err, 0.0), maximum(ndv + dot_err, 0.0)
             factor_lo, factor_hi = att_lo * spot_lo, att_hi * spot_hi
             # the pieces: (lo, hi, colour, to the secondary sum)
             piece_lo[0], piece_lo[1] = factor_lo, factor_lo * diff_lo
             piece_hi[0], piece_hi[1] = factor_hi, factor_hi * diff_hi
             pieces = 2
-            if local_viewer:
-                length = _norm3(-v3[i, 0], -v3[i, 1], -v3[i, 2])
-                hx, hy, hz = vp[0] + -v3[i, 0] / length, vp[1] + -v3[i, 1] / length, vp[2] + -v3[i, 2] / length
-            else:
-                hx, hy, hz = vp[0] + 0.0, vp[1] + 0.0, vp[2] + 1.0
+            hx, hy, hz = _half_vector(vp, v3, i, local_viewer)
             h_len = _norm3(hx, hy, hz)
             if flags[k, SPECULAR] or black[k]:
                 ndh = (normal[i, 0] * (hx / h_len) + normal[i, 2] * (hz / h_len)) + normal[i, 1] * (hy / h_len)
                 h_err = n_len * (_unit_error(dir_err + 4 * OP_EPS + OP_EPS * h_len, h_len) + 8 * OP_EPS)
-                s_lo, s_hi = _power_interval(_maximum(ndh - h_err, 0.0), _maximum(ndh + h_err, 0.0), shininess[i])
+                s_lo, s_hi = _power_interval(maximum(ndh - h_err, 0.0), maximum(ndh + h_err, 0.0), shininess[i])
                 if flags[k, SPECULAR]:
                     if shininess[i] == 0 and ndh - h_err <= 0 and ndv + dot_err > 0:
                         reasons[i] |= REASON_ZERO_POW
@@ -234,12 +221,12 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                         color = specular[i, c] * light_specular[k, c]
                     a, b = piece_lo[j] * color, piece_hi[j] * color
                     if j == 2 and separate:
-                        slo[c] += _minimum(a, b)
-                        shi[c] += _maximum(a, b)
+                        slo[c] += minimum(a, b)
+                        shi[c] += maximum(a, b)
                     else:
-                        plo[c] += _minimum(a, b)
-                        phi[c] += _maximum(a, b)
-                    magnitude[c] += 2 * _maximum(abs(a), abs(b))
+                        plo[c] += minimum(a, b)
+                        phi[c] += maximum(a, b)
+                    magnitude[c] += 2 * maximum(abs(a), abs(b))
             undefined |= light_undefined or not np.isfinite(ndv)
         if undefined:
             reasons[i] |= REASON_UNDEFINED
@@ -248,8 +235,8 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             err = OP_EPS * magnitude[c] + FLUSH_TINY
             plo[c], phi[c], slo[c], shi[c] = plo[c] - err, phi[c] + err, slo[c] - err, shi[c] + err
             if c < 3:
-                wide |= _clamp(phi[c]) - _clamp(plo[c]) > CONDITION_WIDTH
-                wide |= _clamp(shi[c]) - _clamp(slo[c]) > CONDITION_WIDTH
+                wide |= clamp(phi[c]) - clamp(plo[c]) > CONDITION_WIDTH
+                wide |= clamp(shi[c]) - clamp(slo[c]) > CONDITION_WIDTH
         if wide and not undefined:
             reasons[i] |= REASON_CONDITION
         plo[3] = phi[3] = diffuse[i, 3]
@@ -257,7 +244,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
         for lo, hi, out_lo, out_hi in ((plo, phi, primary_lo, primary_hi), (slo, shi, secondary_lo, secondary_hi)):
             bad = undefined
             for c in range(4):
-                lo[c], hi[c] = _clamp(lo[c]), _clamp(hi[c])
+                lo[c], hi[c] = clamp(lo[c]), clamp(hi[c])
                 bad |= not (np.isfinite(lo[c]) and np.isfinite(hi[c]))
             for c in range(4):
                 out_lo[i, c], out_hi[i, c] = (0.0, 1.0) if bad else (lo[c], hi[c])

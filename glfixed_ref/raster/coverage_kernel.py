@@ -26,20 +26,9 @@ from typing import Any
 import numba
 import numpy as np
 
+from ..kernel_math import maximum, minimum
 from .coverage import MARGIN_CAP
 from .rounding import FLOAT32_ROUNDOFF
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def minimum(a: Any, b: Any) -> Any:
-    """numpy.minimum of two floats of one type: NaN if either is."""
-    return a if (a <= b or a != a) else b
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def maximum(a: Any, b: Any) -> Any:
-    """numpy.maximum of two floats of one type: NaN if either is."""
-    return a if (a >= b or a != a) else b
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -19,7 +19,8 @@ from typing import Any
 import numba
 import numpy as np
 
-from .coverage_kernel import band_positions, maximum, minimum
+from ..kernel_math import maximum, minimum
+from .coverage_kernel import band_positions
 from .depth import DEPTH_MAX
 from .fragments import SPLIT, TIE, VERTEX
 from .rounding import CONSTANT_ROUNDINGS, FLOAT32_ROUNDOFF, PLANE_ROUNDINGS
