@@ -83,22 +83,50 @@ def _children(pid: int) -> list[int]:
 RESUME_ARGS = ["run", "--select", "clip/*", "--select", "lambert/*", "--jobs", "2", "--no-report"]
 
 
+#: A run of the CLI whose cases after the first ``allowed`` never return (a fault injected in its
+#: own process: runner.evaluate_case held on an event nobody sets), so a kill lands at a known
+#: point however fast the cases run or however loaded the machine is.
+HELD_RUN = """
+import itertools, runpy, sys, threading
+import conformance.runner as runner
+allowed, real, count, lock = int(sys.argv[1]), runner.evaluate_case, itertools.count(1), threading.Lock()
+def held(*args, **kwargs):
+    with lock:
+        n = next(count)
+    if n > allowed:
+        threading.Event().wait()
+    return real(*args, **kwargs)
+runner.evaluate_case = held
+sys.argv = ["conformance", *sys.argv[2:]]
+runpy.run_module("conformance", run_name="__main__")
+"""
+
+
+def _held(journal: Path, point: int) -> bool:
+    """Whether the journal has ``point`` finished records and ends in a held case's mark."""
+    text = journal.read_text() if journal.exists() else ""
+    return (len(_finished(journal)) == point and text.endswith("\n")
+            and json.loads(text.splitlines()[-1])["verdict"] == "incomplete")
+
+
 @pytest.mark.gl
 def test_killed_run_resumes_to_the_same_results(tmp_path: Path) -> None:
     """kill -9 of the run's process group at several points (after 3, 14 and 30 of 52 cases;
-    the second time its workers are killed first, as when a whole job is killed, so the runner
-    may see them die), each time resumed, gives the records of an uninterrupted run: a case
-    running at a kill is run again, and no case's verdict depends on what ran before it."""
+    the second time its workers are killed first, as when a whole job is killed), each time
+    resumed, gives the records of an uninterrupted run: a case running at a kill (its journal
+    mark written, its record not) is run again, and no case's verdict depends on what ran
+    before it. The run is held at each point (HELD_RUN) rather than raced."""
     whole = _cli(*RESUME_ARGS, "--out", str(tmp_path / "whole"))
     assert whole.returncode == 0, whole.stderr
     out = tmp_path / "killed"
     journal = out / "results.jsonl"
     for step, (point, workers_first) in enumerate([(3, False), (14, True), (30, False)]):
-        process = subprocess.Popen([sys.executable, "-m", "conformance", *RESUME_ARGS, "--out", str(out),
+        allowed = point - len(_finished(journal))
+        process = subprocess.Popen([sys.executable, "-c", HELD_RUN, str(allowed), *RESUME_ARGS, "--out", str(out),
                                     *(["--resume"] if step else [])], cwd=ROOT,
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.time() + 120
-        while time.time() < deadline and len(_finished(journal)) < point:
+        while time.time() < deadline and not _held(journal, point):
             time.sleep(0.02)
         if workers_first:
             for child in _children(process.pid):
@@ -109,8 +137,7 @@ def test_killed_run_resumes_to_the_same_results(tmp_path: Path) -> None:
             time.sleep(0.05)
         os.killpg(process.pid, signal.SIGKILL)
         process.wait()
-        done = len(_finished(journal))
-        assert point <= done < 52, "the run was not interrupted midway"
+        assert _held(journal, point), "the run was not held at its point"
         assert not (out / "results.json").exists()
     resumed = _cli(*RESUME_ARGS, "--out", str(out), "--resume")
     assert resumed.returncode == 0, resumed.stderr
