@@ -132,9 +132,10 @@ BLOCK = 256
 FAST_BLOCK = 128
 #: The fewest vertices worth a thread of their own (fewer run in the calling thread).
 THREAD_MINIMUM = 16384
-#: Vertices per kernel call where every vertex has its own material or the inputs are not
-#: float32 (the float32 copies, up to 64 bytes a vertex, are made per call), so that memory
-#: stays bounded.
+#: Vertices per kernel call where every vertex has its own material (its float32 copies, with
+#: the eye points' and normals', 92 bytes a vertex, are made per call), so that memory stays
+#: bounded; with one material for all, the float32 copies of eye points and normals (28 bytes a
+#: vertex, half the float64 inputs') are made once for all vertices.
 MATERIAL_CHUNK = 65536
 #: The fast tier's LLVM fast-math flags: contraction to fused multiply-add, reassociation,
 #: reciprocals (estimates), signed zeros and approximate functions; not ``nnan``/``ninf``, under
@@ -350,8 +351,7 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
     nonfinite = np.zeros(count, dtype=np.bool_)
     program = plan.program
     uniform = _uniform_material(material)
-    direct = uniform and eye.dtype == np.float32 and normal.dtype == np.float32
-    step = max(count, 1) if direct else MATERIAL_CHUNK
+    step = max(count, 1) if uniform else MATERIAL_CHUNK
     arguments = (np.asarray(plan.scene_ambient[:3], dtype=np.float32), _flags(program.lights),
                  _uniforms(plan.lights), program.local_viewer, program.separate_specular,
                  program.local_viewer or any(prog.positional for prog in program.lights))
@@ -373,14 +373,19 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
 def _eye32(eye: np.ndarray) -> np.ndarray:
     """(C, 4) float32 eye coordinates whose (x, y, z)/w in float32 is the float32 tier's V
     (``evaluate._points`` in float64, rounded): float32 ``eye`` as it is (its float32 quotient
-    is the rounded float64 one), other types divided here in float64, with w = 1."""
+    is the rounded float64 one), other types divided here in float64, with w = 1 (``_eye_points``)."""
     if eye.dtype == np.float32:
         return np.ascontiguousarray(eye)
-    points = np.ones((eye.shape[0], 4), dtype=np.float32)
-    w = np.asarray(eye[:, 3], dtype=np.float64)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        for axis in range(3):           # a column at a time: quicker in numpy than (C, 3) / (C, 1)
-            points[:, axis] = np.asarray(eye[:, axis], dtype=np.float64) / w
+    return _eye_points(np.asarray(eye, dtype=np.float64))
+
+
+@_jit(fast=False, cache=True)
+def _eye_points(eye: Any) -> Any:
+    """``_eye32`` of float64 eye (C, 4): each of x, y, z divided by w in float64, rounded once."""
+    points = np.empty((eye.shape[0], 4), dtype=np.float32)
+    for k in range(eye.shape[0]):
+        w = eye[k, 3]
+        points[k, 0], points[k, 1], points[k, 2], points[k, 3] = eye[k, 0] / w, eye[k, 1] / w, eye[k, 2] / w, 1
     return points
 
 

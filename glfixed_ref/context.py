@@ -1106,8 +1106,9 @@ class Context:
             normals = np.broadcast_to(self.current_normal, (count, 3))
         front, back = (material_rows(self.materials[face], count, colors if face in tracked else None,
                                      self.color_material.mode) for face in (0, 1))
-        return Vertices(positions, np.array(normals, np.float64), np.array(colors, np.float64), front, back,
-                        np.full(count, unspecified, np.int64))
+        # Read-only from here on: float64 arrays (and the current values' broadcast views) as they are.
+        return Vertices(positions, np.asarray(normals, np.float64), np.asarray(colors, np.float64), front, back,
+                        np.broadcast_to(np.int64(unspecified), (count,)))
 
     def _draw(self, function: str, mode: int, indices: np.ndarray, elements: bool = False) -> None:
         if int(mode) not in PRIMITIVE_MODES:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import enums
+from .tiers import numba_imports
 
 #: Feedback types (§5.3 Table 5.2): (has z, has w, has colour).
 FEEDBACK_TYPES = {
@@ -23,6 +24,9 @@ FEEDBACK_TYPES = {
     enums.GL_4D_COLOR_TEXTURE: (True, True, True),
 }
 _TEXTURE_TYPES = (enums.GL_3D_COLOR_TEXTURE, enums.GL_4D_COLOR_TEXTURE)
+#: Each primitive's token (§5.3, Figure 5.2): a line's first segment of a strip or loop takes
+#: GL_LINE_RESET_TOKEN instead.
+_TOKENS = {"point": enums.GL_POINT_TOKEN, "line": enums.GL_LINE_TOKEN, "polygon": enums.GL_POLYGON_TOKEN}
 
 
 class FeedbackBuffer:
@@ -71,6 +75,42 @@ class FeedbackBuffer:
             self._fill(partial, kind, window[cut], clip_w[cut], color[cut], None if reset is None else reset[cut])
             self._write(partial[0])
 
+    def indexed_primitives(self, kind: str, window: np.ndarray, clip: np.ndarray, front: np.ndarray,
+                           back: np.ndarray | None, sources: np.ndarray, colour_sources: np.ndarray,
+                           use_back: np.ndarray, reset: np.ndarray | None = None) -> None:
+        """``primitives`` of P primitives of n vertices each whose values are rows of the
+        vertices' arrays: window (N, 3), clip (N, 4) (w its last column), front and back (N, 4)
+        each face's colours (back None: the front's alone); sources (P, n) int64 each vertex's
+        row, colour_sources (P, n) the row whose colours it takes, use_back (P,) bool the
+        primitive takes the back's; reset as ``primitives`` takes it.  Where numba imports, the
+        primitives that fit are written in one pass (``feedback_kernel.fill``), bitwise what
+        numpy's gathers and ``primitives`` write."""
+        def numpy_path(at: slice) -> None:
+            colour_at = colour_sources[at]
+            colours = front[colour_at] if back is None else \
+                np.where(use_back[at, None, None], back[colour_at], front[colour_at])
+            self.primitives(kind, window[sources[at]], clip[sources[at], 3], colours,
+                            None if reset is None else reset[at])
+
+        if self.overflow or not numba_imports():
+            numpy_path(slice(None))
+            return
+        from . import feedback_kernel
+
+        count, n = sources.shape
+        stride = (2 if kind == "polygon" else 1) + n * self.vertex_values
+        fits = min(count, (len(self.values) - self.count) // stride)
+        has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
+        whole = slice(0, fits)
+        feedback_kernel.fill(self.values[self.count:self.count + fits * stride].reshape(fits, stride),
+                             _TOKENS[kind], enums.GL_LINE_RESET_TOKEN,
+                             np.zeros(0, bool) if reset is None else reset[whole], kind == "polygon", window, clip,
+                             front, front if back is None else back, sources[whole], colour_sources[whole],
+                             use_back[whole], has_z, has_w, has_color, self.kind in _TEXTURE_TYPES)
+        self.count += fits * stride
+        if fits < count:
+            numpy_path(slice(fits, fits + 1))      # the one cut where the buffer ends
+
     @property
     def vertex_values(self) -> int:
         """How many values this buffer's type writes a vertex (Table 5.2)."""
@@ -83,14 +123,11 @@ class FeedbackBuffer:
         token (and a polygon's vertex count), then its vertices' values; arguments as
         ``primitives`` takes them."""
         count, n = window.shape[:2]
-        if kind == "point":
-            out[:, 0] = enums.GL_POINT_TOKEN
-        elif kind == "line":
-            out[:, 0] = enums.GL_LINE_TOKEN
-            if reset is not None:
-                out[reset, 0] = enums.GL_LINE_RESET_TOKEN
-        else:
-            out[:, 0], out[:, 1] = enums.GL_POLYGON_TOKEN, n
+        out[:, 0] = _TOKENS[kind]
+        if kind == "line" and reset is not None:
+            out[reset, 0] = enums.GL_LINE_RESET_TOKEN
+        if kind == "polygon":
+            out[:, 1] = n
         vertices = out[:, 2 if kind == "polygon" else 1:].reshape(count, n, self.vertex_values)
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
         columns: list[np.ndarray | float] = [window[..., 0], window[..., 1]]

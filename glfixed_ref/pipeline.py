@@ -47,7 +47,7 @@ from .raster.fragments import hash_rows
 from .shading import ATTRIBUTES, PerPixel, material_columns, shade_fragments
 from .state import GL_MAX_LIGHTS, MATERIAL_FIELDS, Material
 from .tiers import engine as engine_of
-from .tiers import tier_of
+from .tiers import numba_imports, tier_of
 
 if TYPE_CHECKING:
     from .context import Context
@@ -110,7 +110,8 @@ UNSPECIFIED_NORMAL = 2
 class Vertices:
     """A batch's vertices as arrays: positions (N, 4) object coordinates; normals (N, 3);
     colors (N, 4) the current colour; front, back: each face's material at each vertex;
-    unspecified (N,) int64, each vertex's UNSPECIFIED_* bits."""
+    unspecified (N,) int64, each vertex's UNSPECIFIED_* bits.  Read, never written: a value
+    the same at every vertex may be a broadcast view (``numpy.broadcast_to``)."""
 
     positions: np.ndarray
     normals: np.ndarray
@@ -785,9 +786,9 @@ class Pipeline:
         def write(part: np.ndarray) -> None:
             records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided, flat)
             assert ctx.feedback is not None
-            ctx.feedback.primitives(prims.kind, gathered(window, records.sources), gathered(clip[:, 3], records.sources),
-                                    records.colours("primary", records.colour_sources, records.faces()),
-                                    None if reset is None else reset[part])
+            ctx.feedback.indexed_primitives(prims.kind, window, clip, front.primary, None if back is None else back.primary,
+                                            records.sources, records.colour_sources, records.use_back,
+                                            None if reset is None else reset[part])
             self.feedback_sources.append(records)
 
         start = 0
@@ -1179,10 +1180,15 @@ class Pipeline:
         return np.nan_to_num(moved.max(axis=1), nan=np.inf)
 
     def window(self, clip: np.ndarray) -> np.ndarray:
-        """Clip (n, 4) -> window (n, 3): divide by w, then the viewport and depth range (§2.11.1)."""
+        """Clip (n, 4) -> window (n, 3): divide by w, then the viewport and depth range (§2.11.1);
+        float64 clip coordinates by the numba engine (``vertex_kernel.window``) where numba imports."""
         ctx = self.ctx
         x, y, w, h = (float(v) for v in ctx.viewport)
         near, far = ctx.depth_range
+        if clip.dtype == np.float64 and numba_imports():
+            from . import vertex_kernel
+
+            return vertex_kernel.window(clip, x, y, w / 2, h / 2, (far - near) / 2, (near + far) / 2)
         window = np.empty((len(clip), 3))
         clip_w = clip[:, 3]
         with np.errstate(divide="ignore", invalid="ignore"):     # a column at a time: quicker in numpy

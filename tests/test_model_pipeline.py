@@ -1043,3 +1043,82 @@ def test_a_clipped_triangle_on_a_guard_band_profile_admits_the_driver_s_own_vert
         assert lo[0, i, 0] <= driver <= hi[0, i, 0], (i, driver, lo[0, i, 0], hi[0, i, 0])
     # Where the model's own 6.5 / 10.03 (165.25) and the driver's 6.5 / 10 (165.75) round apart.
     assert round(255 * Fraction(650, 1003)) == 165 and round(255 * Fraction(13, 20)) == 166
+
+
+#: Clip coordinates that test the vertex kernels' edge cases: on the planes, outside each, w of
+#: 0 and -0, negative w, infinities and NaN.
+EDGE_CLIPS = np.array([[0.5, -0.5, 0.25, 1.0], [1.0, -1.0, 1.0, 1.0], [1.0000001, 0, 0, 1.0], [0, 0, -1.5, 1.0],
+                       [0.3, 0.2, 0.1, 0.0], [0.3, 0.2, 0.1, -0.0], [0.0, 0.0, 0.0, 0.0], [-0.3, 0.2, 0.1, -0.5],
+                       [np.inf, 0, 0, 1.0], [0, 0, 0, np.inf], [np.nan, 0, 0, 1.0], [0, 0, 0, np.nan],
+                       [1e300, -1e300, 1e-308, 2.0]])
+
+
+def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of the view-volume test and the window coordinates (``vertex_kernel``)
+    gives, bitwise, what the numpy passes give: random clip coordinates, in and out of the volume,
+    and the edge cases, under a viewport and depth range that are not the defaults."""
+    pytest.importorskip("numba")
+    from glfixed_ref import clip as clip_module
+    from glfixed_ref import pipeline
+
+    rng = np.random.default_rng(16)
+    clip = np.vstack([rng.normal(scale=1.5, size=(500, 4)), EDGE_CLIPS])
+    ctx = Context(40, 30)
+    ctx.glViewport(3, -5, 37, 21)
+    ctx.glDepthRange(0.25, 0.9)
+    kernel = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
+    monkeypatch.setattr(clip_module, "numba_imports", lambda: False)
+    monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
+    numpy_answer = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
+    for got, expected in zip(kernel, numpy_answer):
+        assert got.dtype == expected.dtype and got.shape == expected.shape
+        assert np.array_equal(got.view(np.uint8), expected.view(np.uint8))
+    assert 0 < np.count_nonzero(kernel[0]) < len(clip)
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+@pytest.mark.parametrize("kind", sorted(VERTEX_SIZE))
+def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of feedback's buffer write (``feedback_kernel``), with the vertex kernels,
+    writes, bitwise, the buffer the numpy path writes, and the same records (float64 and float32
+    colours): points, line strips
+    and loops (reset tokens), two-sided triangles facing both ways under GL_FLAT, and quads, some
+    vertices outside the view volume or at w = 0; and a buffer that ends inside a primitive."""
+    pytest.importorskip("numba")
+    from conformance import frames
+    from glfixed_ref import clip as clip_module
+    from glfixed_ref import feedback as feedback_module
+    from glfixed_ref import pipeline
+
+    rng = np.random.default_rng(kind)
+    points = rng.uniform(-1.2, 1.2, (60, 4)).astype(np.float32)
+    points[:, 3] = rng.choice([1.0, 1.0, 0.5, 0.0], size=60)
+    normals = rng.normal(size=(60, 3)).astype(np.float32)
+
+    def run(size: int) -> tuple[np.ndarray, int, list]:
+        ctx = Context(16, 12, precision=precision)
+        for name, *args in frames.setup("smooth"):
+            getattr(ctx, name)(*args)
+        ctx.glShadeModel(gl.GL_FLAT)
+        ctx.glEnableClientState(gl.GL_VERTEX_ARRAY)
+        ctx.glEnableClientState(gl.GL_NORMAL_ARRAY)
+        ctx.glVertexPointer(4, gl.GL_FLOAT, 0, points)
+        ctx.glNormalPointer(gl.GL_FLOAT, 0, normals)
+        buffer = ctx.glFeedbackBuffer(size, kind)
+        ctx.glRenderMode(gl.GL_FEEDBACK)
+        for mode in (gl.GL_POINTS, gl.GL_LINE_STRIP, gl.GL_LINE_LOOP, gl.GL_LINES, gl.GL_TRIANGLES, gl.GL_QUADS):
+            ctx.glDrawArrays(mode, 0, 60)
+        count = ctx.glRenderMode(gl.GL_RENDER)
+        return buffer.copy(), count, ctx.feedback_records()
+
+    kernel = [run(size) for size in (1 << 14, 301)]
+    for module in (clip_module, pipeline, feedback_module):
+        monkeypatch.setattr(module, "numba_imports", lambda: False)
+    for (buffer, count, records), (numpy_buffer, numpy_count, numpy_records) in zip(kernel, [run(1 << 14), run(301)]):
+        assert count == numpy_count and np.array_equal(buffer.view(np.uint32), numpy_buffer.view(np.uint32))
+        assert len(records) == len(numpy_records)
+        for record, other in zip(records, numpy_records):
+            assert (record is None) == (other is None)
+            assert record is None or (record.batch_vertex == other.batch_vertex and np.array_equal(record.lo, other.lo)
+                                      and np.array_equal(record.hi, other.hi) and record.reasons == other.reasons)
+    assert kernel[0][1] > 1000 and kernel[1][1] == -1

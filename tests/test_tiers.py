@@ -287,6 +287,23 @@ def test_numba_engine_does_not_depend_on_the_split(tier: str, monkeypatch: pytes
     assert np.array_equal(colours(whole), colours(split))
 
 
+def test_the_kernels_eye_points_are_the_float64_points_rounded() -> None:
+    """The float32 eye points the kernel takes (``compiled._eye32``, one numba pass) are the
+    float64 points (x, y, z)/w of ``evaluate._points`` rounded once, w 1, bitwise: w of 0, -0 and
+    NaN, infinite and huge coordinates, and integer eye coordinates (taken as float64)."""
+    needs("numba")
+    from glfixed_ref import compiled
+    from glfixed_ref.evaluate import _points
+
+    rng = np.random.default_rng(7)
+    eye = np.vstack([rng.normal(scale=3, size=(300, 4)), [[1, 2, 3, 0], [1, -2, 0, -0.0], [np.nan, 1, 1, 1],
+                                                          [1, 1, 1, np.nan], [np.inf, 1, 1, 2], [1e300, 1e-300, 3, 1e-20]]])
+    for given in (eye, np.rint(eye[:300] * 100).astype(np.int64)):
+        with np.errstate(over="ignore"):
+            expected = np.hstack([_points(np.asarray(given, np.float64)), np.ones((len(given), 1))]).astype(np.float32)
+        assert np.array_equal(compiled._eye32(given).view(np.uint32), expected.view(np.uint32))
+
+
 def test_terms_run_on_numpy() -> None:
     """The kernel keeps no per-light terms: asked for them, a tier runs on the numpy engine (by
     default, and engine="numba" says so), whose terms sum to its colours."""

@@ -1,0 +1,46 @@
+"""The numba engine of the vertex stage's passes over clip coordinates: the view-volume test
+(§2.12, ``clip.inside_volume``) and the window coordinates (§2.11.1, ``Pipeline.window``), each
+one loop over the vertices instead of a dozen numpy passes and their temporaries.
+
+The arithmetic is the numpy path's, operation for operation and in the same order, in IEEE
+double precision without contraction (``fastmath`` off); a division by a zero w gives numpy's
+infinities and NaNs (``error_model="numpy"``).  So both answers are bitwise the numpy path's
+(``tests/test_model_pipeline.py`` compares the two).
+
+Imported only where numba imports (``tiers.numba_imports``).  Module-level and cached on disk
+(``cache=True``), closing over nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def inside_volume(clip: Any) -> Any:
+    """(N,) bool: -w <= x, y, z <= w for clip (N, 4) float64, each tested as w + c >= 0 and
+    w - c >= 0 (a NaN is outside)."""
+    inside = np.empty(clip.shape[0], np.bool_)
+    for k in range(clip.shape[0]):
+        w = clip[k, 3]
+        inside[k] = (w + clip[k, 0] >= 0) & (w - clip[k, 0] >= 0) & (w + clip[k, 1] >= 0) \
+            & (w - clip[k, 1] >= 0) & (w + clip[k, 2] >= 0) & (w - clip[k, 2] >= 0)
+    return inside
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def window(clip: Any, x: float, y: float, half_width: float, half_height: float, half_depth: float,
+           middle: float) -> Any:
+    """(N, 3) float64 window coordinates of clip (N, 4) float64: (x_c / w_c + 1) half_width + x,
+    (y_c / w_c + 1) half_height + y, z_c / w_c half_depth + middle (§2.11.1; the viewport's
+    half extents, the depth range's half width and middle, px and depth units)."""
+    out = np.empty((clip.shape[0], 3))
+    for k in range(clip.shape[0]):
+        w = clip[k, 3]
+        out[k, 0] = (clip[k, 0] / w + 1) * half_width + x
+        out[k, 1] = (clip[k, 1] / w + 1) * half_height + y
+        out[k, 2] = clip[k, 2] / w * half_depth + middle
+    return out
