@@ -23,6 +23,24 @@ def to_gl(matrix: np.ndarray) -> np.ndarray:
     return matrix.T.reshape(16).copy()
 
 
+#: Rows of each product ``transformed`` takes: within OpenBLAS's threshold for threads (65536
+#: multiply-adds times 4) for 4 x 4 and 3 x 3 matrices, and a multiple of its kernels' rows a step.
+PRODUCT_ROWS = 16384
+
+
+def transformed(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """(N, k) rows, each a column vector v -> (N, k) the rows of M v (``rows @ matrix.T``), float64,
+    PRODUCT_ROWS at a time.  numpy's BLAS splits a larger product over every core, its threads
+    waiting on each other, so that on a machine where another process holds a core each product
+    waits for a descheduled thread (tens of milliseconds a draw); one of PRODUCT_ROWS rows runs on
+    the calling thread, and gives each row bit for bit what the whole product gives (the same
+    kernel sums each row's products, in the same order)."""
+    out = np.empty((len(rows), matrix.shape[0]), dtype=np.result_type(rows, matrix))
+    for start in range(0, len(rows), PRODUCT_ROWS):
+        np.matmul(rows[start:start + PRODUCT_ROWS], matrix.T, out=out[start:start + PRODUCT_ROWS])
+    return out
+
+
 def translate(x: float, y: float, z: float) -> np.ndarray:
     m = np.eye(4)
     m[:3, 3] = (x, y, z)
@@ -128,7 +146,7 @@ def eye_normals(normals: np.ndarray, modelview: np.ndarray, normalize: bool, res
     gives NaN: the spec leaves it undefined.
     """
     inverse_t = normal_matrix(modelview)
-    out = normals @ inverse_t.T
+    out = transformed(normals, inverse_t)
     if rescale and not normalize:
         third_row = inverse_t[:, 2]          # the third row of the inverse, i.e. N's third column
         out = out / np.sqrt(np.dot(third_row, third_row))

@@ -611,8 +611,8 @@ class Pipeline:
         """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10)."""
         ctx = self.ctx
         with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
-            eye = vertices.positions @ ctx.modelview.T
-            clip = eye @ ctx.projection.T
+            eye = mx.transformed(vertices.positions, ctx.modelview)
+            clip = mx.transformed(eye, ctx.projection)
         return eye, clip
 
     def lit(self, vertices: Vertices, eye: np.ndarray, bounds: bool | None = None,

@@ -1122,3 +1122,19 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
             assert record is None or (record.batch_vertex == other.batch_vertex and np.array_equal(record.lo, other.lo)
                                       and np.array_equal(record.hi, other.hi) and record.reasons == other.reasons)
     assert kernel[0][1] > 1000 and kernel[1][1] == -1
+
+
+def test_products_a_block_of_rows_at_a_time_are_the_whole_product() -> None:
+    """``matrix.transformed`` (products of PRODUCT_ROWS rows, each on the calling thread) gives,
+    bitwise, the whole product ``rows @ M.T``: 4 x 4 and 3 x 3 matrices, row counts around the
+    blocks' ends, coordinates over twenty orders of magnitude, float32 rows."""
+    from glfixed_ref import matrix
+
+    rng = np.random.default_rng(11)
+    for count in (0, 1, 5, matrix.PRODUCT_ROWS - 3, matrix.PRODUCT_ROWS, 2 * matrix.PRODUCT_ROWS + 7, 100_003):
+        for k in (4, 3):
+            rows = rng.normal(size=(count, k)) * 10.0 ** rng.integers(-10, 10, size=(count, 1))
+            m = rng.normal(size=(k, k))
+            for given in (rows, rows.astype(np.float32)):
+                got, whole = matrix.transformed(given, m), given @ m.T
+                assert got.dtype == whole.dtype and np.array_equal(got.view(np.uint64), whole.view(np.uint64))
