@@ -66,6 +66,14 @@ def _power_interval(lo: float, hi: float, y: float) -> tuple[float, float]:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _power_over(x: float, y: float, limit: float) -> bool:
+    """np.power(x, y) > limit for a limit of e^21 or more, without the power where x, y >= 0 and
+    y (x - 1) < 20: then x^y = e^(y ln x) <= e^(y (x - 1)) < e^20, far below the limit (libm's
+    power, within an ulp or so, too).  NaN, infinite or negative x or y take the power."""
+    return not (x >= 0 and y >= 0 and y * (x - 1.0) < 20.0) and np.power(x, y) > limit
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _unit_error(error: float, length: float) -> float:
     """``evaluate.unit_error`` of one value."""
     r = error / length
@@ -123,7 +131,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             dir_err = OP_EPS * (4 + cond)
             hx, hy, hz = _half_vector(vp, v3, i, local_viewer)
             h_len = _norm3(hx, hy, hz)
-            if not (h_len > dir_err + 8 * OP_EPS) or np.power(n_len * (1 + 2.0**-10), shininess[i]) > 2.0**32:
+            if not (h_len > dir_err + 8 * OP_EPS) or _power_over(n_len * (1 + 2.0**-10), shininess[i], 2.0**32):
                 black[k] = True
                 break
     plo, phi, slo, shi, magnitude = np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4)
@@ -175,11 +183,12 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                 boundary = not inside_sure and not outside_sure
                 if boundary:
                     reasons[i] |= REASON_CUTOFF
-                p_lo, p_hi = _power_interval(maximum(x - x_err, 0.0), x + x_err, spot_exponent[k])
                 if boundary and spot_exponent[k] == 0 and x - x_err <= 0:
                     reasons[i] |= REASON_ZERO_POW
-                spot_lo = p_lo if inside_sure else 0.0
-                spot_hi = 0.0 if outside_sure else p_hi
+                spot_lo = spot_hi = 0.0
+                if not outside_sure:        # outside for sure, the power is not used
+                    p_lo, p_hi = _power_interval(maximum(x - x_err, 0.0), x + x_err, spot_exponent[k])
+                    spot_lo, spot_hi = (p_lo if inside_sure else 0.0), p_hi
             else:
                 spot_lo = spot_hi = 1.0
             ndv = (normal[i, 0] * vp[0] + normal[i, 2] * vp[2]) + normal[i, 1] * vp[1]
@@ -194,7 +203,6 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             if flags[k, SPECULAR] or black[k]:
                 ndh = (normal[i, 0] * (hx / h_len) + normal[i, 2] * (hz / h_len)) + normal[i, 1] * (hy / h_len)
                 h_err = n_len * (_unit_error(dir_err + 4 * OP_EPS + OP_EPS * h_len, h_len) + 8 * OP_EPS)
-                s_lo, s_hi = _power_interval(maximum(ndh - h_err, 0.0), maximum(ndh + h_err, 0.0), shininess[i])
                 if flags[k, SPECULAR]:
                     if shininess[i] == 0 and ndh - h_err <= 0 and ndv + dot_err > 0:
                         reasons[i] |= REASON_ZERO_POW
@@ -202,12 +210,14 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                         reasons[i] |= REASON_SPECULAR_SWITCH
                 f_lo = 1.0 if ndv - dot_err > 0 else 0.0
                 f_hi = 1.0 if ndv + dot_err > 0 else 0.0
-                light_undefined |= (not h_len > dir_err + 8 * OP_EPS) and f_hi > 0
-                if local_viewer:
-                    light_undefined |= (not v_len > 2.0**-60) and f_hi > 0
-                light_undefined |= (not s_hi <= 2.0**32) and f_hi > 0
-                s_lo = _finite_or(s_lo, 0.0) if f_hi > 0 else 0.0
-                s_hi = _finite_or(s_hi, 1.0) if f_hi > 0 else 0.0
+                s_lo = s_hi = 0.0
+                if f_hi > 0:                # switched off for sure (f_i = 0), the power is not used
+                    light_undefined |= not h_len > dir_err + 8 * OP_EPS
+                    if local_viewer:
+                        light_undefined |= not v_len > 2.0**-60
+                    s_lo, s_hi = _power_interval(maximum(ndh - h_err, 0.0), maximum(ndh + h_err, 0.0), shininess[i])
+                    light_undefined |= not s_hi <= 2.0**32
+                    s_lo, s_hi = _finite_or(s_lo, 0.0), _finite_or(s_hi, 1.0)
                 if flags[k, SPECULAR]:
                     piece_lo[2], piece_hi[2] = factor_lo * f_lo * s_lo, factor_hi * f_hi * s_hi
                     pieces = 3
@@ -251,10 +261,11 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
 
 
 def run(plan: Any, eye64: np.ndarray, normal64: np.ndarray, v3: np.ndarray, material: Any, nonfinite: np.ndarray,
-        reasons: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        reasons: np.ndarray, out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]) -> None:
     """``bound_chunk`` of a chunk as ``evaluate._bound_chunk`` takes it (plan: the Plan;
-    material: its MaterialArrays); adds to reasons (C,) uint8 and returns the clamped
-    (primary_lo, primary_hi, secondary_lo, secondary_hi), each (C, 4) float64."""
+    material: its MaterialArrays, a broadcast view read as it is); adds to reasons (C,) uint8 and
+    fills out, the clamped (primary_lo, primary_hi, secondary_lo, secondary_hi), each (C, 4)
+    float64 and C-contiguous."""
     program, lights = plan.program, plan.lights
     flags = np.array([[prog.positional, prog.spot, prog.attenuated, prog.specular,
                        (not prog.positional and not np.linalg.norm(uni.position) > 0)
@@ -265,16 +276,13 @@ def run(plan: Any, eye64: np.ndarray, normal64: np.ndarray, v3: np.ndarray, mate
         return np.array([np.asarray(getattr(uni, name), np.float64) for uni in lights], np.float64).reshape(-1, width)
 
     count = len(v3)
-    out = tuple(np.empty((count, 4)) for _ in range(4))
     v3, normal64, eye64 = (np.ascontiguousarray(a, np.float64) for a in (v3, normal64, eye64))
-    ambient, diffuse, specular, emission = (
-        np.ascontiguousarray(np.broadcast_to(getattr(material, name), (count, 4)), np.float64)
-        for name in ("ambient", "diffuse", "specular", "emission"))
+    ambient, diffuse, specular, emission = (np.asarray(np.broadcast_to(getattr(material, name), (count, 4)), np.float64)
+                                            for name in ("ambient", "diffuse", "specular", "emission"))
     bound_chunk(v3, normal64, eye64, np.ascontiguousarray(nonfinite, np.bool_), ambient, diffuse, specular, emission,
-                np.ascontiguousarray(np.broadcast_to(material.shininess, (count,)), np.float64),
+                np.asarray(np.broadcast_to(material.shininess, (count,)), np.float64),
                 np.asarray(plan.scene_ambient, np.float64), flags, column("position", 3),
                 np.array([np.linalg.norm(uni.position) for uni in lights], np.float64), column("spot_direction", 3),
                 column("spot_exponent", 1).reshape(-1), column("cos_cutoff", 1).reshape(-1), column("attenuation", 3),
                 column("ambient", 4), column("diffuse", 4), column("specular", 4), program.local_viewer,
                 program.separate_specular, reasons, *out)
-    return out  # type: ignore[return-value]

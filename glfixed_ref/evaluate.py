@@ -353,8 +353,8 @@ def _bound_chunk(plan: Plan, eye64: np.ndarray, normal64: np.ndarray, v3: np.nda
     if numba_imports():
         from . import bounds_kernel
 
-        (out.primary_lo[rows], out.primary_hi[rows], out.secondary_lo[rows], out.secondary_hi[rows]) = (
-            bounds_kernel.run(plan, eye64, normal64, v3, material, nonfinite, reasons))
+        bounds_kernel.run(plan, eye64, normal64, v3, material, nonfinite, reasons,
+                          (out.primary_lo[rows], out.primary_hi[rows], out.secondary_lo[rows], out.secondary_hi[rows]))
         return
     acc = _Bounds(eye64.shape[0], *_bounds_base(plan, material), True)
     undefined = nonfinite | ~np.all(np.isfinite(eye64), axis=1) | ~np.all(np.isfinite(normal64), axis=1)

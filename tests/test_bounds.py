@@ -568,3 +568,21 @@ def test_the_bounds_kernel_is_the_numpy_bounds(scene: Scene) -> None:
 def test_the_bounds_kernel_is_the_numpy_bounds_on_the_regressions(name: str) -> None:
     lights, model, material, vertices, normals = bounds_regressions.CASES[name]()
     _both_engines_of_the_bounds(Scene(lights, model, material, material, vertices, normals))
+
+
+def test_the_bounds_kernels_power_test_is_the_powers() -> None:
+    """``bounds_kernel._power_over`` (x^y > 2^32 without the power where it cannot be) answers as
+    np.power(x, y) > 2^32 does: lengths of normals near 1 and far from it, exponents from 0 to
+    128 and beyond, zeros, NaN, infinities and negative values."""
+    pytest.importorskip("numba")
+    from glfixed_ref import bounds_kernel
+
+    rng = np.random.default_rng(5)
+    special = [0.0, -0.0, 1.0, 1.0 + 2.0**-10, 1.19, 1.2, 2.0, 1e3, -2.0, -1e3, np.inf, -np.inf, np.nan, 1e-300]
+    xs = np.concatenate([special, rng.uniform(0, 3, 3000), 10.0 ** rng.uniform(-5, 5, 3000)])
+    ys = np.concatenate([[0.0, 1.0, 4.0, 30.0, 128.0, 1e4, -1.0, -30.0, np.inf, np.nan], rng.uniform(0, 128, 40)])
+    with np.errstate(all="ignore"):
+        for y in ys:
+            expected = np.power(xs, y) > 2.0**32
+            got = np.array([bounds_kernel._power_over(x, y, 2.0**32) for x in xs])
+            assert np.array_equal(got, expected), y
