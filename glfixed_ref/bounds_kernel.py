@@ -10,6 +10,10 @@ specular term that may still be undefined (``evaluate._black_specular_undefined`
 for the whole chunk, as there.  So every bound and reason is bitwise the numpy path's
 (``tests/test_bounds.py`` compares the two).
 
+No array view is made per vertex (a slice, a tuple of arrays iterated, an array passed to a
+helper that is not inlined): each takes a reference count, an atomic operation, and they took
+two fifths of the kernel's time; the helpers take and return scalars.
+
 Imported only where numba imports (``tiers.numba_imports``).  Module-level and cached on disk
 (``cache=True``), closing over nothing.
 """
@@ -86,24 +90,22 @@ def _norm3(x: float, y: float, z: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _direction(flags: Any, position: Any, v3: Any, i: int, vp: Any) -> float:
-    """VP (into vp) and the distance of vertex i to light ``position`` (``vp_and_distance``)."""
-    if not flags[POSITIONAL]:
-        vp[0], vp[1], vp[2] = position[0], position[1], position[2]
-        return 1.0
-    dx, dy, dz = position[0] - v3[i, 0], position[1] - v3[i, 1], position[2] - v3[i, 2]
+def _direction(positional: bool, position: Any, k: int, v3: Any, i: int) -> tuple[float, float, float, float]:
+    """VP and the distance of vertex i to light k's ``position`` (L, 3) (``vp_and_distance``)."""
+    if not positional:
+        return position[k, 0], position[k, 1], position[k, 2], 1.0
+    dx, dy, dz = position[k, 0] - v3[i, 0], position[k, 1] - v3[i, 1], position[k, 2] - v3[i, 2]
     distance = _norm3(dx, dy, dz)
-    vp[0], vp[1], vp[2] = dx / distance, dy / distance, dz / distance
-    return distance
+    return dx / distance, dy / distance, dz / distance, distance
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _half_vector(vp: Any, v3: Any, i: int, local_viewer: bool) -> tuple[float, float, float]:
+def _half_vector(vp0: float, vp1: float, vp2: float, v3: Any, i: int, local_viewer: bool) -> tuple[float, float, float]:
     """h = VP + unit(-V) of vertex i with a local viewer, VP + (0, 0, 1) without (``half_vector``)."""
     if local_viewer:
         length = _norm3(-v3[i, 0], -v3[i, 1], -v3[i, 2])
-        return vp[0] + -v3[i, 0] / length, vp[1] + -v3[i, 1] / length, vp[2] + -v3[i, 2] / length
-    return vp[0] + 0.0, vp[1] + 0.0, vp[2] + 1.0
+        return vp0 + -v3[i, 0] / length, vp1 + -v3[i, 1] / length, vp2 + -v3[i, 2] / length
+    return vp0 + 0.0, vp1 + 0.0, vp2 + 1.0
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -119,17 +121,16 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
     attenuation (L, 3), light_ambient, light_diffuse, light_specular (L, 4).  Adds to reasons
     (C,) uint8 and fills the four clamped bounds (C, 4)."""
     count, lights = v3.shape[0], flags.shape[0]
-    vp = np.empty(3)
     black = np.zeros(lights, np.bool_)        # per chunk, as _black_specular_undefined answers
     for k in range(lights):
         if flags[k, SPECULAR]:
             continue
         for i in range(count):
             n_len = _norm3(normal[i, 0], normal[i, 1], normal[i, 2])
-            distance = _direction(flags[k], position[k], v3, i, vp)
+            vp0, vp1, vp2, distance = _direction(flags[k, POSITIONAL], position, k, v3, i)
             cond = (position_norm[k] + _norm3(v3[i, 0], v3[i, 1], v3[i, 2])) / distance if flags[k, POSITIONAL] else 0.0
             dir_err = OP_EPS * (4 + cond)
-            hx, hy, hz = _half_vector(vp, v3, i, local_viewer)
+            hx, hy, hz = _half_vector(vp0, vp1, vp2, v3, i, local_viewer)
             h_len = _norm3(hx, hy, hz)
             if not (h_len > dir_err + 8 * OP_EPS) or _power_over(n_len * (1 + 2.0**-10), shininess[i], 2.0**32):
                 black[k] = True
@@ -151,7 +152,7 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
         v_len = _norm3(v3[i, 0], v3[i, 1], v3[i, 2])
         for k in range(lights):
             positional = flags[k, POSITIONAL]
-            distance = _direction(flags[k], position[k], v3, i, vp)
+            vp0, vp1, vp2, distance = _direction(positional, position, k, v3, i)
             light_undefined = False
             if positional:
                 cond = (position_norm[k] + v_len) / distance
@@ -174,8 +175,8 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             if flags[k, NO_DIRECTION]:
                 light_undefined = True
             if flags[k, SPOT]:
-                sd = spot_direction[k]
-                x = maximum(-((vp[0] * sd[0] + vp[2] * sd[2]) + vp[1] * sd[1]), 0.0)
+                x = maximum(-((vp0 * spot_direction[k, 0] + vp2 * spot_direction[k, 2]) + vp1 * spot_direction[k, 1]),
+                            0.0)
                 x_err = dir_err + 4 * OP_EPS
                 cos_err = 2 * OP_EPS
                 inside_sure = x - x_err > cos_cutoff[k] + cos_err
@@ -191,14 +192,14 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
                     spot_lo, spot_hi = (p_lo if inside_sure else 0.0), p_hi
             else:
                 spot_lo = spot_hi = 1.0
-            ndv = (normal[i, 0] * vp[0] + normal[i, 2] * vp[2]) + normal[i, 1] * vp[1]
+            ndv = (normal[i, 0] * vp0 + normal[i, 2] * vp2) + normal[i, 1] * vp1
             diff_lo, diff_hi = maximum(ndv - dot_err, 0.0), maximum(ndv + dot_err, 0.0)
             factor_lo, factor_hi = att_lo * spot_lo, att_hi * spot_hi
             # the pieces: (lo, hi, colour, to the secondary sum)
             piece_lo[0], piece_lo[1] = factor_lo, factor_lo * diff_lo
             piece_hi[0], piece_hi[1] = factor_hi, factor_hi * diff_hi
             pieces = 2
-            hx, hy, hz = _half_vector(vp, v3, i, local_viewer)
+            hx, hy, hz = _half_vector(vp0, vp1, vp2, v3, i, local_viewer)
             h_len = _norm3(hx, hy, hz)
             if flags[k, SPECULAR] or black[k]:
                 ndh = (normal[i, 0] * (hx / h_len) + normal[i, 2] * (hz / h_len)) + normal[i, 1] * (hy / h_len)
@@ -251,13 +252,20 @@ def bound_chunk(v3: Any, normal: Any, eye: Any, nonfinite: Any, ambient: Any, di
             reasons[i] |= REASON_CONDITION
         plo[3] = phi[3] = diffuse[i, 3]
         slo[3] = shi[3] = 0.0
-        for lo, hi, out_lo, out_hi in ((plo, phi, primary_lo, primary_hi), (slo, shi, secondary_lo, secondary_hi)):
-            bad = undefined
-            for c in range(4):
-                lo[c], hi[c] = clamp(lo[c]), clamp(hi[c])
-                bad |= not (np.isfinite(lo[c]) and np.isfinite(hi[c]))
-            for c in range(4):
-                out_lo[i, c], out_hi[i, c] = (0.0, 1.0) if bad else (lo[c], hi[c])
+        _clamped(plo, phi, primary_lo, primary_hi, i, undefined)
+        _clamped(slo, shi, secondary_lo, secondary_hi, i, undefined)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _clamped(lo: Any, hi: Any, out_lo: Any, out_hi: Any, i: int, undefined: bool) -> None:
+    """Row i of out_lo, out_hi (C, 4): the bounds lo, hi (4,) clamped, or [0, 1] where
+    ``undefined`` or either is not finite."""
+    bad = undefined
+    for c in range(4):
+        lo[c], hi[c] = clamp(lo[c]), clamp(hi[c])
+        bad |= not (np.isfinite(lo[c]) and np.isfinite(hi[c]))
+    for c in range(4):
+        out_lo[i, c], out_hi[i, c] = (0.0, 1.0) if bad else (lo[c], hi[c])
 
 
 def run(plan: Any, eye64: np.ndarray, normal64: np.ndarray, v3: np.ndarray, material: Any, nonfinite: np.ndarray,
