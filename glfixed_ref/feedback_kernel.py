@@ -37,7 +37,7 @@ def fill(out: Any, token: float, reset_token: float, reset: Any, polygon: bool, 
         out[p, 0] = reset_token if reset.shape[0] and reset[p] else token
         if polygon:
             out[p, 1] = n
-        colours = back if use_back[p] else front
+        from_back = use_back[p]
         for v in range(n):
             row, colour = sources[p, v], colour_sources[p, v]
             at = first + v * stride
@@ -50,8 +50,8 @@ def fill(out: Any, token: float, reset_token: float, reset: Any, polygon: bool, 
                 out[p, at] = clip[row, 3]
                 at += 1
             if has_color:
-                for c in range(4):
-                    out[p, at + c] = colours[colour, c]
+                for c in range(4):      # (no array chosen per primitive: a reference count each)
+                    out[p, at + c] = back[colour, c] if from_back else front[colour, c]
                 at += 4
             if texture:
                 out[p, at], out[p, at + 1], out[p, at + 2], out[p, at + 3] = 0.0, 0.0, 0.0, 1.0

@@ -23,21 +23,24 @@ def to_gl(matrix: np.ndarray) -> np.ndarray:
     return matrix.T.reshape(16).copy()
 
 
-#: Rows of each product ``transformed`` takes: within OpenBLAS's threshold for threads (65536
-#: multiply-adds times 4) for 4 x 4 and 3 x 3 matrices, and a multiple of its kernels' rows a step.
-PRODUCT_ROWS = 16384
+#: Rows of each product ``transformed`` takes, a multiple of its kernels' rows a step (64), and
+#: with a last block's fewer than 64 rows within OpenBLAS's threshold for threads (65536
+#: multiply-adds times 4) for 4 x 4 and 3 x 3 matrices.
+PRODUCT_ROWS = 16320
 
 
 def transformed(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     """(N, k) rows, each a column vector v -> (N, k) the rows of M v (``rows @ matrix.T``), float64,
-    PRODUCT_ROWS at a time.  numpy's BLAS splits a larger product over every core, its threads
-    waiting on each other, so that on a machine where another process holds a core each product
-    waits for a descheduled thread (tens of milliseconds a draw); one of PRODUCT_ROWS rows runs on
-    the calling thread, and gives each row bit for bit what the whole product gives (the same
-    kernel sums each row's products, in the same order)."""
+    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it.  numpy's BLAS
+    splits a larger product over every core, its threads waiting on each other, so that on a
+    machine where another process holds a core each product waits for a descheduled thread (tens
+    of milliseconds a draw); a block runs on the calling thread, and gives each row bit for bit
+    what the whole product gives (the same kernel sums each row's products, in the same order;
+    never a block of one row, which numpy multiplies as a vector, summed in another order)."""
     out = np.empty((len(rows), matrix.shape[0]), dtype=np.result_type(rows, matrix))
-    for start in range(0, len(rows), PRODUCT_ROWS):
-        np.matmul(rows[start:start + PRODUCT_ROWS], matrix.T, out=out[start:start + PRODUCT_ROWS])
+    starts = list(range(0, len(rows) - 63, PRODUCT_ROWS)) or [0]
+    for start, end in zip(starts, [*starts[1:], len(rows)]):
+        np.matmul(rows[start:end], matrix.T, out=out[start:end])
     return out
 
 

@@ -1127,11 +1127,14 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
 def test_products_a_block_of_rows_at_a_time_are_the_whole_product() -> None:
     """``matrix.transformed`` (products of PRODUCT_ROWS rows, each on the calling thread) gives,
     bitwise, the whole product ``rows @ M.T``: 4 x 4 and 3 x 3 matrices, row counts around the
-    blocks' ends, coordinates over twenty orders of magnitude, float32 rows."""
+    blocks' ends (a block of one row would differ: numpy takes it as a vector), coordinates over
+    twenty orders of magnitude, float32 rows."""
     from glfixed_ref import matrix
 
     rng = np.random.default_rng(11)
-    for count in (0, 1, 5, matrix.PRODUCT_ROWS - 3, matrix.PRODUCT_ROWS, 2 * matrix.PRODUCT_ROWS + 7, 100_003):
+    block = matrix.PRODUCT_ROWS
+    for count in (0, 1, 2, 5, 63, 64, block - 3, block, block + 1, block + 2, block + 63, block + 64,
+                  2 * block + 1, 2 * block + 7, 100_003):
         for k in (4, 3):
             rows = rng.normal(size=(count, k)) * 10.0 ** rng.integers(-10, 10, size=(count, 1))
             m = rng.normal(size=(k, k))
