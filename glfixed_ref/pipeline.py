@@ -784,11 +784,13 @@ class Pipeline:
         reset = prims.reset[candidates] if prims.kind == "line" else None
 
         def write(part: np.ndarray) -> None:
-            records = BatchRecords((front, back), idx[part], colours[part], use_back[part], two_sided, flat)
+            def taken(a: np.ndarray) -> np.ndarray:     # part: increasing, so all of them in order
+                return a if len(part) == len(a) else a[part]
+            records = BatchRecords((front, back), taken(idx), taken(colours), taken(use_back), two_sided, flat)
             assert ctx.feedback is not None
             ctx.feedback.indexed_primitives(prims.kind, window, clip, front.primary, None if back is None else back.primary,
                                             records.sources, records.colour_sources, records.use_back,
-                                            None if reset is None else reset[part])
+                                            None if reset is None else taken(reset))
             self.feedback_sources.append(records)
 
         start = 0
