@@ -428,12 +428,13 @@ def _distinct_material_arrays(materials: Sequence[Material]) -> MaterialArrays:
 
 def material_rows(material: Material, count: int, colors: np.ndarray | None, mode: int) -> MaterialArrays:
     """``material`` at ``count`` vertices, the parameters that colour material mode ``mode``
-    tracks taken from ``colors`` (count, 4) at each vertex (§2.14.3), or none where None."""
+    tracks taken from ``colors`` (count, 4) at each vertex (§2.14.3), or none where None; the
+    others, shininess included, broadcast views of the material's values."""
     rows = {name: np.broadcast_to(getattr(material, name), (count, 4))
             for name in ("ambient", "diffuse", "specular", "emission")}
     if colors is not None:
         rows.update({name: colors for name in MATERIAL_FIELDS[mode]})
-    return MaterialArrays(**rows, shininess=np.full(count, material.shininess))
+    return MaterialArrays(**rows, shininess=np.broadcast_to(np.float64(material.shininess), (count,)))
 
 
 def _widened_to_range(attrs: np.ndarray, original: np.ndarray) -> np.ndarray:
