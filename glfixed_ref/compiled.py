@@ -103,10 +103,8 @@ the first evaluation by this engine (``tiers.engine``), and without numba the ti
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from functools import lru_cache
+from functools import partial
 from typing import Any
 
 import numba
@@ -116,6 +114,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from . import workers
 from .evaluate import MaterialArrays, _uniform
 from .plan import LightProgram, LightUniforms, Plan
 
@@ -340,7 +339,7 @@ def powers(fast: bool) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
 def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArrays,
           primary: np.ndarray, secondary: np.ndarray, fast: bool) -> np.ndarray:
     """Light N vertices with one face's material (§2.14.1) in float32, as the float32 tier
-    (``fast`` False) or the fast tier does, on ``threads()`` threads.
+    (``fast`` False) or the fast tier does, on ``workers.threads()`` threads.
 
     eye: (N, 4) eye-coordinate positions (homogeneous); normal: (N, 3) eye-coordinate normals;
     material: (N, 4) colours and (N,) shininess (broadcast views of one material cost nothing).
@@ -362,12 +361,13 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
         inputs = (_flat(_eye32(eye[rows])), _flat(np.ascontiguousarray(normal[rows], dtype=np.float32)),
                   _flat(colours), shininess, *arguments, _flat(primary[rows]), _flat(secondary[rows]),
                   nonfinite[rows])
-        first, *others = _ranges(len(nonfinite[rows]))
-        pending = [pool().submit(run, *inputs, *bounds) for bounds in others]
-        run(*inputs, *first)
-        for done in pending:
-            done.result()
+        workers.on_every_core(partial(_run_range, run, inputs), _ranges(len(nonfinite[rows])))
     return nonfinite
+
+
+def _run_range(run: Callable[..., None], inputs: tuple[Any, ...], bounds: tuple[int, int]) -> None:
+    """The kernel ``run`` over the vertices [begin, end) = ``bounds`` of its ``inputs``."""
+    run(*inputs, *bounds)
 
 
 def _eye32(eye: np.ndarray) -> np.ndarray:
@@ -389,21 +389,10 @@ def _eye_points(eye: Any) -> Any:
     return points
 
 
-def threads() -> int:
-    """The threads the kernel runs on: the CPUs this process may use."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-
-
-@lru_cache(maxsize=1)
-def pool() -> ThreadPoolExecutor:
-    """The threads that run all but the first range of a call (the caller runs that one)."""
-    return ThreadPoolExecutor(max_workers=max(1, threads() - 1), thread_name_prefix="glfixed-kernel")
-
-
 def _ranges(count: int) -> list[tuple[int, int]]:
     """[begin, end) of each thread's vertices: whole blocks, THREAD_MINIMUM vertices or more
     each (one range for few vertices)."""
-    parts = max(1, min(threads(), count // THREAD_MINIMUM))
+    parts = max(1, min(workers.threads(), count // THREAD_MINIMUM))
     blocks = -(-count // BLOCK)
     cuts = [min(count, blocks * part // parts * BLOCK) for part in range(parts + 1)]
     return [(cuts[part], cuts[part + 1]) for part in range(parts)]

@@ -22,6 +22,7 @@ import numpy as np
 from .plan import LightProgram, LightUniforms, Plan
 from .tiers import Tier, numba_imports, tier_of
 from .tiers import engine as engine_of
+from .workers import on_every_core
 
 #: Relative error of one basic floating-point operation of a conforming implementation: two
 #: float32 ulps.  (§2.1.1 asks only for "about 1 part in 10^5"; a bound that wide would make
@@ -203,14 +204,8 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
                 _bound_chunk(plan, eye64, np.asarray(normal[rows], dtype=np.float64), _points(eye64),
                              material.take(rows), nonfinite[rows], lit, rows)
-            # The chunks on every core, this thread taking every threads()-th: each writes rows
-            # of its own (bounds_kernel releases the GIL).
-            share = compiled.threads()
-            pending = [compiled.pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
-            for rows in chunks[::share]:
-                bound(rows)
-            for done in pending:
-                done.result()
+            # The chunks on every core: each writes rows of its own (bounds_kernel releases the GIL).
+            on_every_core(bound, chunks)
         return lit
     chunk_terms = [_light_chunk(plan, eye[rows], normal[rows], material.take(rows),
                                 precision, bounds, terms, lit, rows) for rows in chunks]

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from . import enums
+from . import enums, workers
 from .errors import GLError
 
 
@@ -31,16 +31,18 @@ PRODUCT_ROWS = 16320
 
 def transformed(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     """(N, k) rows, each a column vector v -> (N, k) the rows of M v (``rows @ matrix.T``), float64,
-    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it.  numpy's BLAS
-    splits a larger product over every core, its threads waiting on each other, so that on a
-    machine where another process holds a core each product waits for a descheduled thread (tens
-    of milliseconds a draw); a block runs on the calling thread, and gives each row bit for bit
-    what the whole product gives (the same kernel sums each row's products, in the same order;
-    never a block of one row, which numpy multiplies as a vector, summed in another order)."""
+    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it, the blocks on
+    every core (``workers.on_every_core``, not BLAS's threads).  OpenBLAS runs a block on the
+    thread that asks, and gives each row bit for bit what the whole product gives (the same
+    kernel sums each row's products, in the same order; never a block of one row, which numpy
+    multiplies as a vector, summed in another order)."""
     out = np.empty((len(rows), matrix.shape[0]), dtype=np.result_type(rows, matrix))
     starts = list(range(0, len(rows) - 63, PRODUCT_ROWS)) or [0]
-    for start, end in zip(starts, [*starts[1:], len(rows)]):
-        np.matmul(rows[start:end], matrix.T, out=out[start:end])
+
+    def block(at: slice) -> None:
+        np.matmul(rows[at], matrix.T, out=out[at])
+
+    workers.on_every_core(block, [slice(start, end) for start, end in zip(starts, [*starts[1:], len(rows)])])
     return out
 
 
