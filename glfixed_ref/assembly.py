@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import enums
+from .tiers import numba_imports
 
 PRIMITIVE_MODES = (enums.GL_POINTS, enums.GL_LINES, enums.GL_LINE_STRIP, enums.GL_LINE_LOOP,
                    enums.GL_TRIANGLES, enums.GL_TRIANGLE_STRIP, enums.GL_TRIANGLE_FAN,
@@ -118,6 +119,33 @@ def area_errors(window_xy: np.ndarray, moved: np.ndarray) -> np.ndarray:
     spans = np.abs(roll(x, -1) - roll(x, 1)) + np.abs(roll(y, -1) - roll(y, 1))
     reach = np.sum(moved * spans, axis=-1) / 2 + np.sum(moved * roll(moved, -1), axis=-1)
     return x.shape[-1] * 2.0**-24 * terms + reach        # a is half the sum: half of 2n units
+
+
+def facings(window: np.ndarray, slack: np.ndarray, clip: np.ndarray, usable: np.ndarray, indices: np.ndarray,
+            ccw: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The facing tests of P polygons at once, from their vertices' arrays: window (N, 3) px,
+    slack (N,) px how far an implementation's x and y of each vertex may sit from the model's
+    (the ``moved`` of ``area_errors``), clip (N, 4) clip coordinates, usable (N,) bool; indices
+    (P, n) each polygon's vertices.  Returns (P,) bool each: front by §2.14.1's signed area
+    (counter-clockwise front where ``ccw``; ``signed_areas``), ambiguous where that area is
+    within ``area_errors`` of 0 (an implementation may find it facing either way), covers where
+    at least three consecutive corners differ in clip coordinates (fewer cover nothing), and
+    usable where every vertex is.  The numba engine (``facing_kernel``) for n < 8 where numba
+    imports, bitwise this one."""
+    if numba_imports() and indices.shape[1] < 8:
+        from . import facing_kernel
+
+        return facing_kernel.facings(np.ascontiguousarray(window, np.float64), np.ascontiguousarray(slack, np.float64),
+                                     np.ascontiguousarray(clip, np.float64), np.ascontiguousarray(usable, np.bool_),
+                                     np.ascontiguousarray(indices, np.int64), ccw)
+    corners = window[indices][..., :2]
+    area = signed_areas(corners)
+    with np.errstate(invalid="ignore"):
+        ambiguous = np.abs(area) <= area_errors(corners, slack[indices])
+    clipped = clip[indices]
+    distinct = np.any(clipped != np.roll(clipped, 1, axis=1), axis=2)                      # (P, n): corner k vs k - 1
+    covers = np.count_nonzero(distinct, axis=1) >= 3
+    return (area > 0) if ccw else (area < 0), ambiguous, covers, usable[indices].all(axis=1)
 
 
 def signed_area(window_xy: np.ndarray) -> float:

@@ -27,7 +27,7 @@ import numpy as np
 
 from . import enums
 from . import matrix as mx
-from .assembly import Assembled, Primitives, are_convex, area_errors, assemble, is_convex, is_planar, signed_areas
+from .assembly import Assembled, Primitives, are_convex, assemble, facings, is_convex, is_planar
 from .clip import Widening, clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
@@ -820,12 +820,11 @@ class Pipeline:
         n = prims.indices.shape[1]
         vertex_window = self.window(clip)                                # (N, 3), per vertex
         vertex_moved = self.window_errors(clip, clip_error)              # (N,)
-        window, moved, corners = vertex_window[prims.indices], vertex_moved[prims.indices], clip[prims.indices]
-        done = (inside & np.isfinite(vertex_window).all(axis=1))[prims.indices].all(axis=1)
+        usable = inside & np.isfinite(vertex_window).all(axis=1)
+        front, ambiguous, covers, done = facings(vertex_window, self._slack(vertex_window, vertex_moved), clip, usable,
+                                                 prims.indices, ctx.front_face == enums.GL_CCW)
         if n == 4:
-            done &= are_convex(window[..., :2])
-        front, ambiguous = self._facings(window, moved)
-        covers = sum(np.any(corners[:, k] != corners[:, k - 1], axis=1).astype(np.int64) for k in range(n)) >= 3
+            done &= are_convex(vertex_window[prims.indices][..., :2])
         culled, other_culled = self._culled(front), self._culled(~front)
         predicted = np.flatnonzero(done & covers & ~culled)
         other = np.flatnonzero(done & covers & ambiguous & ~other_culled & (culled | two_sided))
@@ -982,14 +981,18 @@ class Pipeline:
         §2.14.1's signed area, and ambiguous (...) where that area is within what rounding and
         snapping may change (``assembly.area_errors``; ``moved`` (..., n) px as in ``_facing``;
         None: False)."""
-        ctx = self.ctx
-        area = signed_areas(window[..., :2])
-        front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
-        if moved is None:
-            return front, np.zeros_like(front)
-        slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
-        with np.errstate(invalid="ignore"):
-            return front, np.abs(area) <= area_errors(window[..., :2], slack)
+        shape, n = window.shape[:-2], window.shape[-2]
+        vertices = window.reshape(-1, 3)
+        slack = np.zeros(len(vertices)) if moved is None else self._slack(vertices, moved.reshape(-1))
+        front, ambiguous, _, _ = facings(vertices, slack, np.zeros((len(vertices), 4)), np.ones(len(vertices), bool),
+                                         np.arange(len(vertices)).reshape(-1, n), self.ctx.front_face == enums.GL_CCW)
+        return front.reshape(shape), (ambiguous if moved is not None else np.zeros_like(ambiguous)).reshape(shape)
+
+    def _slack(self, window: np.ndarray, moved: np.ndarray) -> np.ndarray:
+        """(N,) px: how far an implementation's window x and y of vertices at ``window`` (N, 3)
+        may sit from the model's: ``moved`` (N,; ``window_errors``) and any snapping's
+        (``raster.position_error``)."""
+        return moved + position_error(np.abs(window[:, :2]).max(axis=-1), self.ctx.framebuffer.rasterizer.subpixel_bits)
 
     def _culled(self, front: np.ndarray | bool) -> np.ndarray:
         """§3.5.1: whether polygons facing so (front: a bool, or any shape of them) are culled

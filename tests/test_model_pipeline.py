@@ -409,6 +409,58 @@ def test_area_error_worked_by_hand() -> None:
     assert area_error(window, np.full(3, 0.01)) == pytest.approx(24 * 2.0**-24 + 0.06 + 3e-4, rel=1e-12)
 
 
+@pytest.mark.parametrize("ccw", [True, False])
+def test_the_facing_kernel_is_the_numpy_facing(ccw: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of ``assembly.facings`` (``facing_kernel``) gives, bitwise, what numpy
+    gives: the facing, ambiguity, coverage and usability of random triangles and quads over
+    shared vertices, some on a 1/4 grid (areas exactly 0), slivers, repeated vertices, vertices
+    moved far, and non-finite coordinates and slack."""
+    pytest.importorskip("numba")
+    from glfixed_ref import assembly
+
+    rng = np.random.default_rng(5)
+    window = rng.uniform(-50, 300, (500, 3))
+    window[:100, :2] = np.round(window[:100, :2] * 4) / 4                            # on a grid
+    window[100:110] = window[110:120] + [1e-9, 0, 0]                                 # slivers
+    window[120, 0], window[121, 1], window[122, 0] = np.nan, np.inf, -np.inf
+    slack = rng.uniform(0, 1e-3, 500) * (rng.random(500) < 0.5)
+    slack[130:135], slack[135] = 3.0, np.inf
+    clip = np.column_stack([window, np.ones(500)])
+    clip[140] = clip[141]                                                             # a repeated vertex
+    usable = rng.random(500) < 0.9
+    for n in (3, 4):
+        indices = rng.integers(0, 150, (2000, n))
+        indices[:50, 1] = indices[:50, 0]
+        kernel = assembly.facings(window, slack, clip, usable, indices, ccw)
+        monkeypatch.setattr(assembly, "numba_imports", lambda: False)
+        with np.errstate(invalid="ignore"):
+            numpy_answer = assembly.facings(window, slack, clip, usable, indices, ccw)
+        monkeypatch.undo()
+        for mine, theirs in zip(kernel, numpy_answer):
+            assert mine.dtype == theirs.dtype == bool and np.array_equal(mine, theirs)
+        front, ambiguous, covers, every = kernel
+        assert front.any() and (~front).any() and ambiguous.any() and (~covers).any() and (~every).any()
+    # Triangles of their own vertices, each vertex's slack solved so that the area error
+    # (n 2^-24 terms + s spans / 2 + n s^2) comes within 1e-15 or 1e-9 of the area: on the
+    # threshold, where an operation done otherwise would turn the answer.
+    corners = rng.uniform(0, 100, (600, 3, 2))
+    x, y = corners[..., 0], corners[..., 1]
+    area = np.abs(0.5 * np.sum(x * np.roll(y, -1, 1) - np.roll(x, -1, 1) * y, axis=1))
+    terms = np.sum(np.abs(x * np.roll(y, -1, 1)) + np.abs(np.roll(x, -1, 1) * y), axis=1)
+    spans = np.sum(np.abs(np.roll(x, -1, 1) - np.roll(x, 1, 1)) + np.abs(np.roll(y, -1, 1) - np.roll(y, 1, 1)), axis=1)
+    near = area * (1 + rng.uniform(-1, 1, 600) * np.where(np.arange(600) < 300, 1e-15, 1e-9)) - 3 * 2.0**-24 * terms
+    each = (-spans / 2 + np.sqrt(spans**2 / 4 + 12 * near)) / 6
+    args = (np.column_stack([corners.reshape(-1, 2), np.zeros(1800)]), np.repeat(each, 3),
+            np.column_stack([corners.reshape(-1, 2), np.zeros(1800), np.ones(1800)]), np.ones(1800, bool),
+            np.arange(1800).reshape(600, 3), ccw)
+    kernel = assembly.facings(*args)
+    monkeypatch.setattr(assembly, "numba_imports", lambda: False)
+    numpy_answer = assembly.facings(*args)
+    monkeypatch.undo()
+    assert all(np.array_equal(mine, theirs) for mine, theirs in zip(kernel, numpy_answer))
+    assert 100 < np.count_nonzero(kernel[1][:300]) < 200 and 100 < np.count_nonzero(kernel[1][300:]) < 200
+
+
 #: A sliver 205 px long and 0.003 px high (its apex snaps to 1/256 px above its base) at the
 #: window's centre line: window area 0.31 px², within the 0.41 px² that snapping (up to 1/512 px
 #: per coordinate, each vertex moving the area by that times its neighbours' span / 2) and
