@@ -538,6 +538,16 @@ def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             face[..., PRIMARY_HI] + face[..., SECONDARY_HI])
 
 
+def _vertex_colour_sums(lit: Lit) -> np.ndarray:
+    """(N, 3, 4) float64 each vertex's ``_colour_sum`` of one face's Lit (primary + secondary,
+    and its bounds, summed in float64 as in ``vertex_rows``)."""
+    sums = np.empty((len(lit.primary), 3, 4))
+    for k, (first, second) in enumerate(((lit.primary, lit.secondary), (lit.primary_lo, lit.secondary_lo),
+                                         (lit.primary_hi, lit.secondary_hi))):
+        np.add(first, second, out=sums[:, k], dtype=np.float64)
+    return sums
+
+
 def _colour_sums(rows: np.ndarray, use_back: bool | np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``_colour_sum`` of the vertices ``at`` (any shape of indices into rows (N, k)), each of
     the front's or the back's colours: use_back a bool for all, or a bool array of at's shape.
@@ -718,21 +728,30 @@ class Pipeline:
         if prims.kind != "polygon" and two_sided:
             used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
         front, back = self.lit(vertices, eye, used=used)
-        rows = vertex_rows(clip, front, back, per_pixel, clip_error)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
+        # The vertex rows (what clipping interpolates), made only for what reads them: points,
+        # lines and the primitives that go one by one.
+        rows: np.ndarray | None = None
         if faces is not None:
-            batched, batched_at, polygons = faces.done, faces.drawn, self._batched(faces, rows, prims.split_free)
-        elif prims.kind == "point" and plan is None:
-            batched, batched_at, polygons = self._batched_points(prims, rows, inside)
-        elif prims.kind == "line" and plan is None and ctx.line_width < 1.5:
-            batched, batched_at, polygons = self._batched_lines(prims, rows, inside)
+            batched, batched_at, polygons = faces.done, faces.drawn, self._batched(faces, clip, front, back,
+                                                                                  prims.split_free)
+        else:
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error)
+            if prims.kind == "point" and plan is None:
+                batched, batched_at, polygons = self._batched_points(prims, rows, inside)
+            elif prims.kind == "line" and plan is None and ctx.line_width < 1.5:
+                batched, batched_at, polygons = self._batched_lines(prims, rows, inside)
         pieces: list[tuple[int, list[RasterPrimitive]]] = []
         nonconvex: list[np.ndarray] = []     # window x, y of each nonconvex polygon drawn
-        for k in np.flatnonzero(~batched):
-            drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, nonconvex)
-            if drawn:
-                pieces.append((int(k), drawn))
+        rest = np.flatnonzero(~batched)
+        if len(rest):
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error) if rows is None else rows
+            for k in rest:
+                drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1,
+                                        nonconvex)
+                if drawn:
+                    pieces.append((int(k), drawn))
         raster = [piece for _, drawn in pieces for piece in drawn] if polygons is None else \
             _in_order(polygons, batched_at, pieces)
         ctx.note_unapplied(UNMODELLED_CAPS)
@@ -874,13 +893,18 @@ class Pipeline:
         moved = self.window_errors(rows[corner.reshape(-1), CLIP], rows[corner.reshape(-1), CLIP_ERROR])
         return done, drawn, Lines(window[drawn], rows[corner, 3], color, color_lo, color_hi, moved.reshape(-1, 2))
 
-    def _batched(self, faces: _BatchFaces, rows: np.ndarray, split_free: bool) -> Polygons:
+    def _batched(self, faces: _BatchFaces, clip: np.ndarray, front: Lit, back: Lit | None, split_free: bool
+                 ) -> Polygons:
         """The Polygons of the primitives ``_batch_faces`` drew (D), flatshaded (§2.14.7), each
-        with its face's colours; rows: (N, k) the vertex rows."""
+        with its face's colour sums (``_vertex_colour_sums``); clip: (N, 4) the vertices' clip
+        coordinates, front and back their Lits."""
         corner, alternative = faces.corner, faces.alternative
-        use_back = np.broadcast_to(faces.use_back[:, None], corner.shape)
-        return Polygons(faces.window[corner], rows[corner, 3], *_colour_sums(rows, use_back, faces.colour_from),
-                        faces.moved[corner],
+        sums = _vertex_colour_sums(front) if back is None else \
+            np.concatenate([_vertex_colour_sums(front), _vertex_colour_sums(back)])   # the back's rows follow
+        at = faces.colour_from if back is None else faces.colour_from + len(clip) * faces.use_back[:, None]
+        colors = np.ascontiguousarray(np.take(sums, at, axis=0).transpose(0, 2, 1, 3))   # (D, 3, n, 4)
+        return Polygons(np.take(faces.window, corner, axis=0), np.take(clip[:, 3], corner), colors,
+                        np.take(faces.moved, corner),
                         split_free=np.full(len(corner), split_free), bound_only=alternative,
                         optional=faces.optional,
                         bound_reason=np.where(alternative, FACING, SPLIT).astype(np.uint8))

@@ -49,7 +49,7 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     cover.  Polygons shaded per pixel share the plan of one draw.
     """
     window, clip_w, moved = polys.window, polys.clip_w, polys.position_error     # (P, n, 3), (P, n), (P, n)
-    color = np.stack([polys.color, polys.color_lo, polys.color_hi], axis=1)    # (P, 3, n, 4)
+    color = polys.colors                                                         # (P, 3, n, 4)
     x, y, z = window[..., 0], window[..., 1], window[..., 2]
     p, cell_x, cell_y, covered, certain, single = polygon_cells(target.rasterizer, x, y, moved, target.width,
                                                                 target.height, target.bounds)

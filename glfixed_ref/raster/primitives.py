@@ -98,18 +98,17 @@ class RasterPrimitive:
 class Polygons:
     """P convex polygons of n vertices each, in draw order: RasterPrimitive's polygons as arrays.
 
-    window: (P, n, 3) window x, y (px) and z; clip_w: (P, n); color, color_lo, color_hi:
-    (P, n, 4); position_error: (P, n) px; split_free, bound_only, optional: (P,) bool;
-    bound_reason: (P,) uint8; each as RasterPrimitive's field of the same name.  per_pixel:
+    window: (P, n, 3) window x, y (px) and z; clip_w: (P, n); colors: (P, 3, n, 4) the
+    vertices' color, color_lo and color_hi, one after the other; position_error: (P, n) px;
+    split_free, bound_only, optional: (P,) bool; bound_reason: (P,) uint8; each as
+    RasterPrimitive's field of the same name.  per_pixel:
     the draw's per-pixel shading (its plan and tier; every polygon is shaded so), with
     attributes (P, n, K) each polygon's vertex inputs; None for Gouraud shading.
     """
 
     window: np.ndarray
     clip_w: np.ndarray
-    color: np.ndarray
-    color_lo: np.ndarray
-    color_hi: np.ndarray
+    colors: np.ndarray
     position_error: np.ndarray
     split_free: np.ndarray
     bound_only: np.ndarray
@@ -127,8 +126,8 @@ class Polygons:
         def stack(name: str) -> np.ndarray:
             return np.stack([getattr(p, name) for p in prims])
         shading = prims[0].per_pixel
-        return Polygons(stack("window"), stack("clip_w"), stack("color"), stack("color_lo"), stack("color_hi"),
-                        np.stack([p.moved() for p in prims]), stack("split_free"), stack("bound_only"),
+        colors = np.stack([np.stack([p.color, p.color_lo, p.color_hi]) for p in prims])
+        return Polygons(stack("window"), stack("clip_w"), colors, np.stack([p.moved() for p in prims]), stack("split_free"), stack("bound_only"),
                         stack("optional"), stack("bound_reason").astype(np.uint8), shading,
                         None if shading is None else np.stack([p.per_pixel.attributes for p in prims]))  # type: ignore[union-attr]
 
@@ -221,8 +220,8 @@ class Lines(_Rows):
                      np.stack([p.moved()[:2] for p in prims]))
 
 
-_POLYGON_ARRAYS = ("window", "clip_w", "color", "color_lo", "color_hi", "position_error", "split_free", "bound_only",
-                   "optional", "bound_reason")
+_POLYGON_ARRAYS = ("window", "clip_w", "colors", "position_error", "split_free", "bound_only", "optional",
+                   "bound_reason")
 
 
 
