@@ -27,6 +27,7 @@ from glfixed_ref.raster import (
     coverage,
     rgba8_bounds,
 )
+from glfixed_ref.raster.depth import DEPTH_FUNCS
 
 BLACK = np.zeros(4)
 
@@ -461,3 +462,44 @@ def test_swiftshader_snaps_a_vertex_on_a_snapping_tie_either_way() -> None:
     image, low, high, why = render([polygon([(0, 0), (4 + 1 / 32, 0), (0, 4)], colors)], rasterizer="swiftshader")
     assert rne255(Fraction(5, 2) / Fraction(65, 16)) == 157
     assert low[0, 2, 0] <= 157 and high[0, 2, 0] >= 159
+
+
+@pytest.mark.parametrize("depth_func", sorted(DEPTH_FUNCS))
+def test_the_resolve_kernel_is_the_numpy_resolve(depth_func: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of the depth test and colour write (``resolve_kernel``) leaves every
+    buffer bitwise as the numpy rounds do: random fragments, up to a dozen a pixel, over a
+    buffer drawn before, for each depth function, with the depth test and write on and off, keys
+    equal to the stored ones (invariance), certain and uncertain coverage, and predicted depths
+    that are NaN or beyond int64."""
+    pytest.importorskip("numba")
+    from glfixed_ref.raster import framebuffer
+    from glfixed_ref.raster.fragments import Fragments
+
+    rng = np.random.default_rng(depth_func)
+    count, size = 3000, 16 * 16
+    depth = rng.uniform(0, 2**24, count)
+    depth[:10], depth[10:20] = np.nan, 1e30
+    depth_lo = np.floor(np.where(np.arange(count) < 20, 0.0, depth) - rng.uniform(0, 3, count)).astype(np.int64)
+    keys = rng.integers(0, 4, count)
+    frags = Fragments(
+        pixel=rng.integers(0, size, count), order=rng.integers(0, 200, count), covered=rng.random(count) < 0.8,
+        certain=rng.random(count) < 0.6, color=rng.integers(0, 256, (count, 4)).astype(np.uint8),
+        lo=rng.integers(0, 128, (count, 4)).astype(np.uint8), hi=rng.integers(128, 256, (count, 4)).astype(np.uint8),
+        reasons=rng.integers(0, 32, count).astype(np.uint8), depth=depth, depth_lo=depth_lo,
+        depth_hi=depth_lo + rng.integers(0, 4, count), depth_key=keys, edge_key=np.zeros(count, np.int64),
+        edge_side=np.zeros(count, np.int8))
+    first = frags.take(np.arange(size) % count)        # what the buffer held before: every pixel drawn
+    for depth_test, depth_write in ((True, True), (True, False), (False, True)):
+        buffers = []
+        for engine in ("numba", "numpy"):
+            if engine == "numpy":
+                monkeypatch.setattr(framebuffer, "numba_imports", lambda: False)
+            fb = Framebuffer(16, 16)
+            with np.errstate(invalid="ignore"):             # the NaN depths' cast
+                fb._resolve(replace(first, pixel=np.arange(size)), True, DEPTH_FUNCS[enums.GL_ALWAYS], True)
+                fb._resolve(frags, depth_test, DEPTH_FUNCS[depth_func], depth_write)
+            monkeypatch.undo()
+            buffers.append([fb._color, fb._lo, fb._hi, fb._reasons, fb._depth, fb._depth_lo, fb._depth_hi,
+                            fb._depth_key])
+        for mine, theirs in zip(*buffers):
+            assert mine.dtype == theirs.dtype and np.array_equal(mine, theirs)

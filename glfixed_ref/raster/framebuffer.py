@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..tiers import numba_imports
 from .depth import DEPTH_FUNCS, DEPTH_MAX, depth_counts_bounds, depth_keys, depth_relation, depth_relations
 from .fragments import DEPTH, TIE, VERTEX, Fragments, shared_edges_merged
 from .lines import line_fragments
@@ -176,9 +177,18 @@ class Framebuffer:
         """§4.1.5 depth test and the colour write, in primitive order at every pixel.
 
         Fragments are sorted by (pixel, primitive); round k applies every pixel's k-th fragment
-        at once, so the loop runs as many times as the deepest pixel has fragments.
+        at once, so the loop runs as many times as the deepest pixel has fragments.  The numba
+        engine (``resolve_kernel``), where numba imports, applies them one by one in that order:
+        the same buffers.
         """
         sort = np.lexsort((frags.order, frags.pixel))
+        if numba_imports():
+            from . import resolve_kernel
+
+            resolve_kernel.resolve(sort, frags, depth_test, passing, depth_write,
+                                   (self._color, self._lo, self._hi, self._reasons, self._depth, self._depth_lo,
+                                    self._depth_hi, self._depth_key))
+            return
         pixel = frags.pixel[sort]
         starts = np.flatnonzero(np.r_[True, pixel[1:] != pixel[:-1]])
         rank = np.arange(len(pixel)) - np.repeat(starts, np.diff(np.r_[starts, len(pixel)]))
