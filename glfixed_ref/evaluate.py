@@ -70,9 +70,15 @@ class MaterialArrays:
     shininess: np.ndarray
 
     def take(self, rows: np.ndarray | slice) -> MaterialArrays:
-        """The material of the vertices ``rows`` (a slice or an index array)."""
-        return MaterialArrays(self.ambient[rows], self.diffuse[rows], self.specular[rows], self.emission[rows],
-                              self.shininess[rows])
+        """The material of the vertices ``rows`` (a slice or an index array); a field one
+        material broadcasts (``numpy.broadcast_to``) stays a broadcast view."""
+        def rows_of(a: np.ndarray) -> np.ndarray:
+            if isinstance(rows, slice) or not (a.ndim and len(a) and a.strides[0] == 0):
+                return a[rows]
+            count = int(np.count_nonzero(rows)) if rows.dtype == bool else len(rows)
+            return np.broadcast_to(a[0], (count,) + a.shape[1:])
+        return MaterialArrays(rows_of(self.ambient), rows_of(self.diffuse), rows_of(self.specular),
+                              rows_of(self.emission), rows_of(self.shininess))
 
 
 @dataclass
@@ -199,6 +205,9 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
 
         nonfinite = compiled.light(plan, eye, normal, material, lit.primary, lit.secondary, not precision.exact)
         if bounds:
+            # As many chunks as threads where there are few vertices, so that each has a share.
+            size = min(chunk, max(1, -(-count // compiled.threads())))
+            chunks = [slice(start, start + size) for start in range(0, max(count, 1), size)]
             def bound(rows: slice) -> None:
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
                 _bound_chunk(plan, eye64, np.asarray(normal[rows], dtype=np.float64), _points(eye64),
