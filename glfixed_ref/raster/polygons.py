@@ -18,8 +18,9 @@ from .rounding import FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, interpolation_vertices,
 
 
 def polygon_fragments(target: Target, batches: Sequence[tuple[Polygons, np.ndarray]]) -> list[Fragments]:
-    """Group polygons by vertex count, shading and split freedom, the prediction's apart from
-    the bound's alone; rasterize each group at once.  batches: each Polygons with its polygons' orders in the draw (P,)."""
+    """Group polygons by vertex count, shading and split freedom; rasterize each group at once
+    (without bounds, leaving out those that only widen them).  batches: each Polygons with its
+    polygons' orders in the draw (P,)."""
     by_kind: dict[tuple[int, bool], list[tuple[Polygons, np.ndarray]]] = {}
     for polys, orders in batches:
         by_kind.setdefault((polys.window.shape[1], polys.per_pixel is not None), []).append((polys, orders))
@@ -27,22 +28,21 @@ def polygon_fragments(target: Target, batches: Sequence[tuple[Polygons, np.ndarr
     for (n, _), parts in by_kind.items():
         polys = Polygons.concatenate([p for p, _ in parts])
         orders = np.concatenate([o for _, o in parts])
-        # One integer per (split freedom, bound only), ordered as those pairs are.
-        keys = ((polys.split_free & (n > 3)).astype(np.int64) << 1) | polys.bound_only
-        unique, group = np.unique(keys, return_inverse=True)
-        for j, key in enumerate(unique.tolist()):
-            split_free, bound_only = key >> 1, key & 1
-            if bound_only and not target.bounds:
-                continue                              # they only widen the bounds
-            rows = np.flatnonzero(group == j)
-            part = polys if len(unique) == 1 else polys.take(rows)
-            fragments.append(_polygon_group(target, part, orders[rows], n, bool(split_free), bool(bound_only)))
+        if not target.bounds and polys.bound_only.any():
+            kept = np.flatnonzero(~polys.bound_only)
+            polys, orders = polys.take(kept), orders[kept]
+        split_free = polys.split_free & (n > 3)
+        for free in (False, True):
+            rows = np.flatnonzero(split_free == free)
+            if len(rows):
+                part = polys if len(rows) == len(polys) else polys.take(rows)
+                fragments.append(_polygon_group(target, part, orders[rows], n, free))
     return fragments
 
 
-def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, split_free: bool,
-                   bound_only: bool) -> Fragments:
-    """Fragments of P convex n-gons; orders (P,) their places in the draw.
+def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, split_free: bool) -> Fragments:
+    """Fragments of P convex n-gons; orders (P,) their places in the draw.  Those ``bound_only``
+    only widen the bounds: none of their fragments is covered or certain.
 
     Coverage is evaluated at the centres about each polygon's bounding box
     (``coverage.polygon_cells``); colour and depth only at the F centres some rasterizer may
@@ -53,14 +53,12 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     x, y, z = window[..., 0], window[..., 1], window[..., 2]
     p, cell_x, cell_y, covered, certain, single = polygon_cells(target.rasterizer, x, y, moved, target.width,
                                                                 target.height, target.bounds)
-    optional = polys.optional[p]
-    if bound_only:
-        covered[:] = False
-        certain[:] = False
-        single[:] = -1
+    optional, bound_only = polys.optional[p], polys.bound_only[p]
+    covered &= ~bound_only
+    certain &= ~bound_only
     edge = np.where(certain, 0, EDGE).astype(np.uint8)
     certain &= ~optional
-    single = np.where(optional, -1, single)
+    single = np.where(optional | bound_only, -1, single)
     # The one edge a fragment is uncertain of, where it is one: identified for shared_edges_merged.
     shared = np.flatnonzero(single >= 0)
     of_shared, polygon = np.unique(p[shared], return_inverse=True)
@@ -87,8 +85,8 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
         color=frag["color"],
         lo=frag["lo"],
         hi=frag["hi"],
-        reasons=frag["reasons"] | (polys.bound_reason[p] if bound_only
-                                   else edge | np.where(optional, FACING, 0).astype(np.uint8)),
+        reasons=frag["reasons"] | np.where(bound_only, polys.bound_reason[p],
+                                           edge | np.where(optional, FACING, 0).astype(np.uint8)).astype(np.uint8),
         depth=frag["depth"],
         depth_lo=depth_counts_bounds(frag["depth_lo"], frag["depth_err"])[0],
         depth_hi=depth_counts_bounds(frag["depth_hi"], frag["depth_err"])[1],
