@@ -339,9 +339,9 @@ def _numba_version() -> str:
 def _numba_threads() -> str:
     if not numba_imports():
         return "(numba does not import)"
-    from glfixed_ref import compiled
+    from glfixed_ref import parallel
 
-    return str(compiled.threads())
+    return str(parallel.threads())
 
 
 #: A fresh process's first draws (``first_draws``): one lit triangle through a Context of each

@@ -103,10 +103,7 @@ the first evaluation by this engine (``tiers.engine``), and without numba the ti
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from functools import lru_cache
 from typing import Any
 
 import numba
@@ -117,6 +114,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from .evaluate import MaterialArrays, _uniform
+from .parallel import pool, threads
 from .plan import LightProgram, LightUniforms, Plan
 
 # Columns of the kernel's per-light uniforms (float32) and flags (uint8).
@@ -382,17 +380,6 @@ def _eye32(eye: np.ndarray) -> np.ndarray:
         for axis in range(3):           # a column at a time: quicker in numpy than (C, 3) / (C, 1)
             points[:, axis] = np.asarray(eye[:, axis], dtype=np.float64) / w
     return points
-
-
-def threads() -> int:
-    """The threads the kernel runs on: the CPUs this process may use."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-
-
-@lru_cache(maxsize=1)
-def pool() -> ThreadPoolExecutor:
-    """The threads that run all but the first range of a call (the caller runs that one)."""
-    return ThreadPoolExecutor(max_workers=max(1, threads() - 1), thread_name_prefix="glfixed-kernel")
 
 
 def _ranges(count: int) -> list[tuple[int, int]]:

@@ -19,6 +19,7 @@ from typing import Any, cast
 
 import numpy as np
 
+from .parallel import pool, threads
 from .plan import LightProgram, LightUniforms, Plan
 from .tiers import Tier, numba_imports, tier_of
 from .tiers import engine as engine_of
@@ -206,7 +207,7 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
         nonfinite = compiled.light(plan, eye, normal, material, lit.primary, lit.secondary, not precision.exact)
         if bounds:
             # As many chunks as threads where there are few vertices, so that each has a share.
-            size = min(chunk, max(1, -(-count // compiled.threads())))
+            size = min(chunk, max(1, -(-count // threads())))
             chunks = [slice(start, start + size) for start in range(0, max(count, 1), size)]
             def bound(rows: slice) -> None:
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
@@ -214,8 +215,8 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
                              material.take(rows), nonfinite[rows], lit, rows)
             # The chunks on every core, this thread taking every threads()-th: each writes rows
             # of its own (bounds_kernel releases the GIL).
-            share = compiled.threads()
-            pending = [compiled.pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
+            share = threads()
+            pending = [pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
             for rows in chunks[::share]:
                 bound(rows)
             for done in pending:

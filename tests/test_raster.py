@@ -503,3 +503,29 @@ def test_the_resolve_kernel_is_the_numpy_resolve(depth_func: int, monkeypatch: p
                             fb._depth_key])
         for mine, theirs in zip(*buffers):
             assert mine.dtype == theirs.dtype and np.array_equal(mine, theirs)
+
+
+def test_the_raster_kernels_do_not_depend_on_the_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Coverage and interpolation cut into ranges for the threads (``parallel.each``) give,
+    bitwise, what one range gives: a draw of 300 triangles cut in 1 and in 3, every range as
+    small as one polygon or fragment may be."""
+    pytest.importorskip("numba")
+    from glfixed_ref import parallel
+    from glfixed_ref.raster import coverage_kernel, interpolation_kernel
+
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(0, 24, (300, 3)), rng.uniform(0, 24, (300, 3))
+    fb = Framebuffer(24, 24)
+    colors = rng.uniform(0.2, 0.8, (300, 3, 4))
+    polys = [polygon(np.column_stack([x[k], y[k]]), colors[k], z=rng.uniform(0, 1, 3), lo=colors[k] - 0.1,
+                     hi=colors[k] + 0.1) for k in range(300)]
+    answers = []
+    for cut in (1, 3):
+        monkeypatch.setattr(parallel, "threads", lambda cut=cut: cut)
+        monkeypatch.setattr(coverage_kernel, "THREAD_MINIMUM", 1)
+        monkeypatch.setattr(interpolation_kernel, "THREAD_MINIMUM", 1)
+        fb = Framebuffer(24, 24)
+        fb.draw(polys, True, enums.GL_LESS, True)
+        answers.append([fb.read(0, 0, 24, 24), *fb.bounds(0, 0, 24, 24), fb.reasons(0, 0, 24, 24)])
+        monkeypatch.undo()
+    assert all(np.array_equal(one, cut) for one, cut in zip(*answers))

@@ -27,6 +27,7 @@ import numba
 import numpy as np
 
 from ..kernel_math import maximum, minimum
+from ..parallel import each, ranges
 from .coverage import MARGIN_CAP
 from .rounding import FLOAT32_ROUNDOFF
 
@@ -176,11 +177,29 @@ def polygon_cells(sx: Any, sy: Any, bits: int, x: Any, y: Any, exact_x: Any, exa
     return out
 
 
+#: The fewest polygons worth a thread of their own.
+THREAD_MINIMUM = 2048
+
+
 def run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
         bounds: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``coverage.polygon_cells`` of polygons x, y, moved (P, n), n < 8, by ``polygon_setup`` and
-    ``polygon_cells``: (polygon, x, y, covered, certain, single), each (F,)."""
+    ``polygon_cells``, ranges of polygons on every thread (``parallel.each``), their cells
+    joined in polygon order: (polygon, x, y, covered, certain, single), each (F,)."""
     x, y, moved = (np.ascontiguousarray(a, np.float64) for a in (x, y, moved))
+
+    def cells_of(begin: int, end: int) -> tuple[np.ndarray, ...]:
+        polygon, *rest = _run(x[begin:end], y[begin:end], moved[begin:end], exact_snapping, bits, width, height,
+                              bounds)
+        return (polygon + begin, *rest)
+
+    parts = each(cells_of, ranges(len(x), THREAD_MINIMUM))
+    return tuple(np.concatenate(arrays) for arrays in zip(*parts)) if len(parts) > 1 else parts[0]  # type: ignore[return-value]
+
+
+def _run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
+         bounds: bool) -> tuple[np.ndarray, ...]:
+    """``run`` of some polygons on this thread."""
     count, n = x.shape
     sx, sy = np.empty((count, n), np.int64), np.empty((count, n), np.int64)
     band_x, band_y, error, sign = np.empty((count, n)), np.empty((count, n)), np.empty((count, n)), np.empty(count)

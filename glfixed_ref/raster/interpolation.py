@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..parallel import each, ranges
 from ..tiers import numba_imports
 from .coverage import coverage_band
 from .depth import DEPTH_MAX
@@ -50,11 +51,18 @@ def interpolate(
         out: dict[str, np.ndarray] = {"color": np.empty((count, 4), np.uint8), "lo": np.empty((count, 4), np.uint8),
                "hi": np.empty((count, 4), np.uint8), "reasons": np.empty(count, np.uint8),
                **{name: np.empty(count) for name in ("depth", "depth_lo", "depth_hi", "depth_err")}}
-        x, y, z, clip_w, moved, color = (np.ascontiguousarray(a, np.float64) for a in (x, y, z, clip_w, moved, color))
-        interpolation_kernel.interpolate_fragments(
-            x, y, z, clip_w, moved, color, np.ascontiguousarray(of, np.int64), np.ascontiguousarray(triples, np.int64),
-            np.ascontiguousarray(fan), np.ascontiguousarray(cx, np.float64), np.ascontiguousarray(cy, np.float64),
-            target.bounds, target.rasterizer.exact_snapping, target.rasterizer.subpixel_bits, *out.values())
+        x, y, z, clip_w, moved, color, cx, cy = (np.ascontiguousarray(a, np.float64)
+                                                 for a in (x, y, z, clip_w, moved, color, cx, cy))
+        of, triples, fan = np.ascontiguousarray(of, np.int64), np.ascontiguousarray(triples, np.int64), \
+            np.ascontiguousarray(fan)
+
+        def fragments(begin: int, end: int) -> None:       # each range fills its own rows
+            interpolation_kernel.interpolate_fragments(
+                x, y, z, clip_w, moved, color, of[begin:end], triples, fan, cx[begin:end], cy[begin:end],
+                target.bounds, target.rasterizer.exact_snapping, target.rasterizer.subpixel_bits,
+                *(values[begin:end] for values in out.values()))
+
+        each(fragments, ranges(count, interpolation_kernel.THREAD_MINIMUM))
         return out
     value, low, high, error, depth, depth_err, accepted, best = candidate_values(
         target, x[of], y[of], z[of], clip_w[of], moved[of], color[of], triples, fan, cx, cy, shading)

@@ -25,6 +25,9 @@ from .depth import DEPTH_MAX
 from .fragments import SPLIT, TIE, VERTEX
 from .rounding import CONSTANT_ROUNDINGS, FLOAT32_ROUNDOFF, PLANE_ROUNDINGS
 
+#: The fewest fragments worth a thread of their own.
+THREAD_MINIMUM = 4096
+
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _plane_error(tx: Any, ty: Any, moved_max: float, v0: float, v1: float, v2: float, cx: float,

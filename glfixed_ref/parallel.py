@@ -1,0 +1,41 @@
+"""The threads the numba kernels share (their loops release the GIL, ``nogil=True``): a call's
+work cut into ranges, the first run by the caller and the rest by a pool of one thread fewer
+than this process's CPUs.  Each range writes only its own rows, so results do not depend on
+the cut."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from functools import lru_cache
+from typing import TypeVar
+
+T = TypeVar("T")
+
+
+def threads() -> int:
+    """The threads the kernels run on: the CPUs this process may use."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+@lru_cache(maxsize=1)
+def pool() -> ThreadPoolExecutor:
+    """The threads that run all but the first range of a call (the caller runs that one)."""
+    return ThreadPoolExecutor(max_workers=max(1, threads() - 1), thread_name_prefix="glfixed-kernel")
+
+
+def ranges(count: int, minimum: int) -> list[tuple[int, int]]:
+    """[begin, end) of up to ``threads()`` near-equal parts of ``count`` items, each of at least
+    ``minimum`` (one range for few items)."""
+    parts = max(1, min(threads(), count // max(minimum, 1)))
+    cuts = [count * part // parts for part in range(parts + 1)]
+    return [(cuts[part], cuts[part + 1]) for part in range(parts)]
+
+
+def each(work: Callable[[int, int], T], cut: list[tuple[int, int]]) -> list[T]:
+    """``work(begin, end)`` of every range of ``cut``, the first on the calling thread and the
+    rest on ``pool()``; their results in order."""
+    pending = [pool().submit(work, begin, end) for begin, end in cut[1:]]
+    first = work(*cut[0])
+    return [first] + [done.result() for done in pending]
