@@ -902,8 +902,7 @@ class Pipeline:
         sums = _vertex_colour_sums(front) if back is None else \
             np.concatenate([_vertex_colour_sums(front), _vertex_colour_sums(back)])   # the back's rows follow
         at = faces.colour_from if back is None else faces.colour_from + len(clip) * faces.use_back[:, None]
-        colors = np.ascontiguousarray(np.take(sums, at, axis=0).transpose(0, 2, 1, 3))   # (D, 3, n, 4)
-        return Polygons(np.take(faces.window, corner, axis=0), np.take(clip[:, 3], corner), colors,
+        return Polygons(np.take(faces.window, corner, axis=0), np.take(clip[:, 3], corner), np.take(sums, at, axis=0),
                         np.take(faces.moved, corner),
                         split_free=np.full(len(corner), split_free), bound_only=alternative,
                         optional=faces.optional,

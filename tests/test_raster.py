@@ -402,7 +402,7 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
         best[:100, :, 3] = 1.0                                                        # a constant channel
         best[100:110, 0, 1] = np.nan                                                  # undefined colours
         spread = rng.uniform(0, 0.05, (count, n, 4)) * (rng.random((count, 1, 1)) < 0.5)
-        color = np.stack([best, np.clip(best - spread, 0, 1), np.clip(best + spread, 0, 1)], axis=1)
+        color = np.stack([best, np.clip(best - spread, 0, 1), np.clip(best + spread, 0, 1)], axis=2)
         cx, cy = np.floor(x.mean(axis=1) + rng.uniform(-3, 3, count)) + 0.5, np.floor(y.mean(axis=1)) + 0.5
         triples, fan = candidate_triangles(n, split_free and bounds)
         of = rng.integers(0, count, 2 * count)                                        # fragments of each polygon

@@ -118,20 +118,21 @@ def shared_edges_merged(frags: Fragments) -> Fragments:
     first, later = first[ok], later[ok]
     if not len(first):
         return frags
-    merged = frags.take(np.arange(len(frags.pixel)))
-    own = frags.covered[first]                      # the earlier one is llvmpipe's
-    for name in ("color", "depth", "depth_key"):
-        values = getattr(merged, name)
-        values[later] = np.where(own[:, None] if values.ndim == 2 else own, values[first], values[later])
-    merged.covered[later] |= own
-    merged.certain[later] = True
-    differ = np.any((frags.lo[first] != frags.lo[later]) | (frags.hi[first] != frags.hi[later]), axis=1)
-    merged.lo[later] = np.minimum(frags.lo[first], frags.lo[later])
-    merged.hi[later] = np.maximum(frags.hi[first], frags.hi[later])
-    merged.reasons[later] = ((frags.reasons[first] | frags.reasons[later]) & ~np.uint8(EDGE)) | np.where(differ, EDGE, 0).astype(np.uint8)
-    merged.depth_lo[later] = np.minimum(frags.depth_lo[first], frags.depth_lo[later])
-    merged.depth_hi[later] = np.maximum(frags.depth_hi[first], frags.depth_hi[later])
     keep = np.ones(len(frags.pixel), bool)
     keep[first] = False
-    return merged.take(keep)
+    merged = frags.take(keep)
+    at = (np.cumsum(keep) - 1)[later]               # the later ones' rows in ``merged``
+    own = frags.covered[first]                      # the earlier one is llvmpipe's
+    for name in ("color", "depth", "depth_key"):
+        values = getattr(frags, name)
+        getattr(merged, name)[at] = np.where(own[:, None] if values.ndim == 2 else own, values[first], values[later])
+    merged.covered[at] = frags.covered[later] | own
+    merged.certain[at] = True
+    differ = np.any((frags.lo[first] != frags.lo[later]) | (frags.hi[first] != frags.hi[later]), axis=1)
+    merged.lo[at] = np.minimum(frags.lo[first], frags.lo[later])
+    merged.hi[at] = np.maximum(frags.hi[first], frags.hi[later])
+    merged.reasons[at] = ((frags.reasons[first] | frags.reasons[later]) & ~np.uint8(EDGE)) | np.where(differ, EDGE, 0).astype(np.uint8)
+    merged.depth_lo[at] = np.minimum(frags.depth_lo[first], frags.depth_lo[later])
+    merged.depth_hi[at] = np.maximum(frags.depth_hi[first], frags.depth_hi[later])
+    return merged
 

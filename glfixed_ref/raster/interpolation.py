@@ -35,7 +35,7 @@ def interpolate(
     """§3.5.1 eq. 3.4 (perspective-correct barycentric interpolation) over candidate triangles.
 
     P polygons: x, y, z, clip_w, moved: (P, n) their vertices (moved: their
-    ``RasterPrimitive.position_error``); color: (P, 3, n, 4) best, lowest and highest vertex
+    ``RasterPrimitive.position_error``); color: (P, n, 3, 4) best, lowest and highest vertex
     colours.  F fragments: of (F,) each one's polygon; cx, cy: (F,) its centre.  triples: (T, 3)
     the candidate triangles; fan: (T,) which ones llvmpipe uses.  The prediction comes from the
     fan triangle holding the centre; the bounds from every candidate that may hold it.
@@ -119,7 +119,7 @@ def candidate_values(
     numba engine takes them too.
     """
     tx, ty, tz, tw, tm = (np.take(v, triples, axis=1) for v in (x, y, z, clip_w, moved))  # (F, T, 3)
-    tc = np.take(color, triples, axis=2)  # (F, 3, T, 3, 4)
+    tc = np.take(color, triples, axis=1).transpose(0, 3, 1, 2, 4)  # (F, 3, T, 3, 4): best, lowest, highest
     ccx, ccy = cx[:, None], cy[:, None]  # (F, 1)
     area = (tx[..., 1] - tx[..., 0]) * (ty[..., 2] - ty[..., 0]) - (tx[..., 2] - tx[..., 0]) * (ty[..., 1] - ty[..., 0])
     nondegenerate = area != 0  # (F, T)

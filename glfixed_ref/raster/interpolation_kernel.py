@@ -64,7 +64,7 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
                           out_lo: Any, out_hi: Any, reasons: Any, out_depth: Any, depth_lo: Any, depth_hi: Any,
                           out_depth_err: Any) -> None:
     """``interpolation.interpolate`` of F fragments without per-pixel shading: x, y, z, clip_w,
-    moved (P, n) and color (P, 3, n, 4) the polygons', of (F,) int64 each fragment's polygon,
+    moved (P, n) and color (P, n, 3, 4) the polygons', of (F,) int64 each fragment's polygon,
     triples (T, 3) int64, fan (T,) bool, cx, cy (F,); fills its results: out_color, out_lo,
     out_hi (F, 4) uint8, reasons (F,) uint8, out_depth, depth_lo, depth_hi, out_depth_err (F,)
     float64.  Each candidate's values are ``interpolation.candidate_values``'."""
@@ -82,7 +82,7 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
             constant[c] = True
             for s in range(3):
                 for v in range(n):
-                    constant[c] &= color[g, s, v, c] == color[g, 0, 0, c]
+                    constant[c] &= color[g, v, s, c] == color[g, 0, 0, c]
         for t in range(candidates):
             for i in range(3):
                 v = triples[t, i]
@@ -129,9 +129,9 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
             n0, n1, n2 = minimum(mu[0], 0.0), minimum(mu[1], 0.0), minimum(mu[2], 0.0)
             for c in range(4):
                 v0, v1, v2 = triples[t, 0], triples[t, 1], triples[t, 2]
-                c0, c1, c2 = color[g, 0, v0, c], color[g, 0, v1, c], color[g, 0, v2, c]
-                lo0, lo1, lo2 = color[g, 1, v0, c], color[g, 1, v1, c], color[g, 1, v2, c]
-                hi0, hi1, hi2 = color[g, 2, v0, c], color[g, 2, v1, c], color[g, 2, v2, c]
+                c0, c1, c2 = color[g, v0, 0, c], color[g, v1, 0, c], color[g, v2, 0, c]
+                lo0, lo1, lo2 = color[g, v0, 1, c], color[g, v1, 1, c], color[g, v2, 1, c]
+                hi0, hi1, hi2 = color[g, v0, 2, c], color[g, v1, 2, c], color[g, v2, 2, c]
                 exact = (mu[0] * c0 + mu[1] * c1) + mu[2] * c2
                 value[t, c] = exact
                 low[t, c] = ((p0 * lo0 + p1 * lo1) + p2 * lo2) + ((n0 * hi0 + n1 * hi1) + n2 * hi2)

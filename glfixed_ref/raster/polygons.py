@@ -49,7 +49,7 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     cover.  Polygons shaded per pixel share the plan of one draw.
     """
     window, clip_w, moved = polys.window, polys.clip_w, polys.position_error     # (P, n, 3), (P, n), (P, n)
-    color = polys.colors                                                         # (P, 3, n, 4)
+    color = polys.colors                                                         # (P, n, 3, 4)
     x, y, z = window[..., 0], window[..., 1], window[..., 2]
     p, cell_x, cell_y, covered, certain, single = polygon_cells(target.rasterizer, x, y, moved, target.width,
                                                                 target.height, target.bounds)
@@ -71,7 +71,7 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     ix, iy, imoved = interpolation_vertices(target.rasterizer, x, y, moved)
     frag = interpolate(target, ix, iy, z, clip_w, imoved, color, p, triples, fan, cell_x + 0.5, cell_y + 0.5, shading)
     if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
-        low, high = color[p, 1].min(axis=1), color[p, 2].max(axis=1)  # (F, 4) the vertex colours' hull
+        low, high = color[p, :, 1].min(axis=1), color[p, :, 2].max(axis=1)  # (F, 4) the vertex colours' hull
         hull_lo, hull_hi = rgba8_bounds(low, high, PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(high))
         widened = np.any((hull_lo < frag["lo"]) | (hull_hi > frag["hi"]), axis=1)
         frag["lo"], frag["hi"] = np.minimum(frag["lo"], hull_lo), np.maximum(frag["hi"], hull_hi)

@@ -98,8 +98,8 @@ class RasterPrimitive:
 class Polygons:
     """P convex polygons of n vertices each, in draw order: RasterPrimitive's polygons as arrays.
 
-    window: (P, n, 3) window x, y (px) and z; clip_w: (P, n); colors: (P, 3, n, 4) the
-    vertices' color, color_lo and color_hi, one after the other; position_error: (P, n) px;
+    window: (P, n, 3) window x, y (px) and z; clip_w: (P, n); colors: (P, n, 3, 4) each
+    vertex's color, color_lo and color_hi; position_error: (P, n) px;
     split_free, bound_only, optional: (P,) bool; bound_reason: (P,) uint8; each as
     RasterPrimitive's field of the same name.  per_pixel:
     the draw's per-pixel shading (its plan and tier; every polygon is shaded so), with
@@ -126,7 +126,7 @@ class Polygons:
         def stack(name: str) -> np.ndarray:
             return np.stack([getattr(p, name) for p in prims])
         shading = prims[0].per_pixel
-        colors = np.stack([np.stack([p.color, p.color_lo, p.color_hi]) for p in prims])
+        colors = np.stack([np.stack([p.color, p.color_lo, p.color_hi], axis=1) for p in prims])
         return Polygons(stack("window"), stack("clip_w"), colors, np.stack([p.moved() for p in prims]), stack("split_free"), stack("bound_only"),
                         stack("optional"), stack("bound_reason").astype(np.uint8), shading,
                         None if shading is None else np.stack([p.per_pixel.attributes for p in prims]))  # type: ignore[union-attr]
