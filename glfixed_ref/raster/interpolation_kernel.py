@@ -30,9 +30,10 @@ THREAD_MINIMUM = 4096
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _plane_error(tx: Any, ty: Any, moved_max: float, v0: float, v1: float, v2: float, cx: float,
-                 cy: float) -> float:
-    """``interpolation._plane_error`` of one channel of one triangle: values v0, v1, v2."""
+def _plane(tx: Any, ty: Any, moved_max: float, v0: float, v1: float, v2: float, plane: Any) -> None:
+    """What ``interpolation._plane_error`` of one channel of one triangle (values v0, v1, v2)
+    takes of the triangle alone: fills plane (4,) with its |v0|, gx, gy and the moved vertices'
+    term ``2 (gx + gy) moved_max`` (``_plane_error`` adds the centre's part)."""
     x0, y0 = tx[0], ty[0]
     dx1, dy1 = tx[1] - x0, ty[1] - y0
     dx2, dy2 = tx[2] - x0, ty[2] - y0
@@ -41,8 +42,15 @@ def _plane_error(tx: Any, ty: Any, moved_max: float, v0: float, v1: float, v2: f
     dv1, dv2 = v1 - v0, v2 - v0
     gx = (abs(dv1 * dy2) + abs(dv2 * dy1)) * scale
     gy = (abs(dv1 * dx2) + abs(dv2 * dx1)) * scale
-    magnitude = abs(v0) + gx * (abs(cx) + abs(x0)) + gy * (abs(cy) + abs(y0))
-    return PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * magnitude + 2 * (gx + gy) * moved_max
+    plane[0], plane[1], plane[2], plane[3] = abs(v0), gx, gy, 2 * (gx + gy) * moved_max
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _plane_error(plane: Any, x0: float, y0: float, cx: float, cy: float) -> float:
+    """``interpolation._plane_error`` at the centre cx, cy of the plane ``_plane`` filled, of a
+    triangle whose first vertex is x0, y0."""
+    magnitude = plane[0] + plane[1] * (abs(cx) + abs(x0)) + plane[2] * (abs(cy) + abs(y0))
+    return PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * magnitude + plane[3]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -72,59 +80,84 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
     value, low, high, error = (np.empty((candidates, 4)), np.empty((candidates, 4)), np.empty((candidates, 4)),
                                np.empty((candidates, 4)))
     depth, depth_err, accepted = np.empty(candidates), np.empty(candidates), np.empty(candidates, np.bool_)
+    distance, over_w, mu, lam = np.empty(candidates), np.empty(3), np.empty(3), np.empty(3)
+    # What depends on the polygon and candidate triangle alone, kept while the fragments are of
+    # one polygon (``coverage.polygon_cells`` gives them polygon after polygon).
     constant = np.empty(4, np.bool_)
-    tx, ty, tz, tw, tm = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    bx, by, be = np.empty(3), np.empty(3), np.empty(3)
-    lam, over_w, mu, distance = np.empty(3), np.empty(3), np.empty(3), np.empty(candidates)
+    tx, ty, tz, tw, tm = (np.empty((candidates, 3)), np.empty((candidates, 3)), np.empty((candidates, 3)),
+                          np.empty((candidates, 3)), np.empty((candidates, 3)))
+    bx, by, be, point = np.empty((candidates, 3)), np.empty((candidates, 3)), np.empty((candidates, 3)), \
+        np.empty((candidates, 3), np.bool_)
+    area, sign, moved_max, opposite = np.empty(candidates), np.empty(candidates), np.empty(candidates), \
+        np.empty((candidates, 3))
+    planes = np.empty((candidates, 6, 4))     # 1/w, then c/w of each channel, then z
+    current = -1
     for f in range(count):
         ccx, ccy, g = cx[f], cy[f], of[f]
-        for c in range(4):       # a channel equal at every vertex, in the colour and both bounds
-            constant[c] = True
-            for s in range(3):
-                for v in range(n):
-                    constant[c] &= color[g, v, s, c] == color[g, 0, 0, c]
+        if g != current:
+            current = g
+            for c in range(4):       # a channel equal at every vertex, in the colour and both bounds
+                constant[c] = True
+                for s in range(3):
+                    for v in range(n):
+                        constant[c] &= color[g, v, s, c] == color[g, 0, 0, c]
+            for t in range(candidates):
+                for i in range(3):
+                    v = triples[t, i]
+                    tx[t, i], ty[t, i], tz[t, i], tw[t, i], tm[t, i] = x[g, v], y[g, v], z[g, v], clip_w[g, v], \
+                        moved[g, v]
+                area[t] = (tx[t, 1] - tx[t, 0]) * (ty[t, 2] - ty[t, 0]) - (tx[t, 2] - tx[t, 0]) * (ty[t, 1] - ty[t, 0])
+                if bounds:
+                    sign[t] = band_positions(tx[t], ty[t], tm[t], exact_snapping, bits, bx[t], by[t], be[t])
+                    for i in range(3):
+                        a, b = (i + 1) % 3, (i + 2) % 3
+                        repeated = (tx[t, a] == tx[t, b]) & (ty[t, a] == ty[t, b]) & (be[t, a] == be[t, b])
+                        point[t, i] = (bx[t, a] == bx[t, b]) & (by[t, a] == by[t, b]) & (
+                            ((be[t, a] == 0) & (be[t, b] == 0)) | repeated)
+                for i in range(3):
+                    j, k = (i + 1) % 3, (i + 2) % 3
+                    opposite[t, i] = np.hypot(tx[t, j] - tx[t, k], ty[t, j] - ty[t, k])
+                moved_max[t] = maximum(maximum(tm[t, 0], tm[t, 1]), tm[t, 2])
+                _plane(tx[t], ty[t], moved_max[t], 1.0 / tw[t, 0], 1.0 / tw[t, 1], 1.0 / tw[t, 2], planes[t, 0])
+                for c in range(4):
+                    if not constant[c]:
+                        v0, v1, v2 = triples[t, 0], triples[t, 1], triples[t, 2]
+                        _plane(tx[t], ty[t], moved_max[t], color[g, v0, 0, c] / tw[t, 0],
+                               color[g, v1, 0, c] / tw[t, 1], color[g, v2, 0, c] / tw[t, 2], planes[t, 1 + c])
+                _plane(tx[t], ty[t], moved_max[t], tz[t, 0], tz[t, 1], tz[t, 2], planes[t, 5])
         for t in range(candidates):
-            for i in range(3):
-                v = triples[t, i]
-                tx[i], ty[i], tz[i], tw[i], tm[i] = x[g, v], y[g, v], z[g, v], clip_w[g, v], moved[g, v]
-            area = (tx[1] - tx[0]) * (ty[2] - ty[0]) - (tx[2] - tx[0]) * (ty[1] - ty[0])
-            nondegenerate = area != 0
-            safe_area = area if nondegenerate else 1.0
+            nondegenerate = area[t] != 0
+            safe_area = area[t] if nondegenerate else 1.0
             for i in range(3):
                 j, k = (i + 1) % 3, (i + 2) % 3
-                lam[i] = ((tx[j] - ccx) * (ty[k] - ccy) - (tx[k] - ccx) * (ty[j] - ccy)) / safe_area
+                lam[i] = ((tx[t, j] - ccx) * (ty[t, k] - ccy) - (tx[t, k] - ccx) * (ty[t, j] - ccy)) / safe_area
                 if not nondegenerate:
                     lam[i] = 0.0
             maybe = False
             if bounds:           # coverage_band's maybe of the triangle's edges (1, 2), (2, 0), (0, 1)
-                sign = band_positions(tx, ty, tm, exact_snapping, bits, bx, by, be)
                 maybe = True
                 for i in range(3):
                     a, b = (i + 1) % 3, (i + 2) % 3
-                    ax, ay, qx, qy, ea, eb = bx[a], by[a], bx[b], by[b], be[a], be[b]
-                    edge = sign * ((qx - ax) * (ccy - ay) - (qy - ay) * (ccx - ax))
+                    ax, ay, qx, qy, ea, eb = bx[t, a], by[t, a], bx[t, b], by[t, b], be[t, a], be[t, b]
+                    edge = sign[t] * ((qx - ax) * (ccy - ay) - (qy - ay) * (ccx - ax))
                     band = ea * (abs(ccx - qx) + abs(ccy - qy)) + eb * (abs(ccx - ax) + abs(ccy - ay)) + 2 * ea * eb
-                    repeated = (tx[a] == tx[b]) & (ty[a] == ty[b]) & (ea == eb)
-                    point = (ax == qx) & (ay == qy) & (((ea == 0) & (eb == 0)) | repeated)
-                    maybe &= (edge >= -band) | point
+                    maybe &= (edge >= -band) | point[t, i]
             accepted[t] = maybe and nondegenerate
             if nondegenerate:
                 nearest = np.inf
                 for i in range(3):
-                    j, k = (i + 1) % 3, (i + 2) % 3
-                    opposite = np.hypot(tx[j] - tx[k], ty[j] - ty[k])
-                    d = lam[i] * abs(area) / (opposite if opposite > 0 else 1.0)
+                    d = lam[i] * abs(area[t]) / (opposite[t, i] if opposite[t, i] > 0 else 1.0)
                     nearest = d if i == 0 else minimum(nearest, d)
                 distance[t] = nearest
             else:
                 distance[t] = -np.inf
             for i in range(3):
-                over_w[i] = lam[i] / tw[i]
+                over_w[i] = lam[i] / tw[t, i]
             denominator = (over_w[0] + over_w[1]) + over_w[2]
             for i in range(3):
                 mu[i] = over_w[i] / (denominator if denominator != 0 else 1.0)
-            moved_max = maximum(maximum(tm[0], tm[1]), tm[2])
-            denominator_err = _plane_error(tx, ty, moved_max, 1.0 / tw[0], 1.0 / tw[1], 1.0 / tw[2], ccx, ccy)
+            x0, y0 = tx[t, 0], ty[t, 0]
+            denominator_err = _plane_error(planes[t, 0], x0, y0, ccx, ccy)
             p0, p1, p2 = maximum(mu[0], 0.0), maximum(mu[1], 0.0), maximum(mu[2], 0.0)
             n0, n1, n2 = minimum(mu[0], 0.0), minimum(mu[1], 0.0), minimum(mu[2], 0.0)
             for c in range(4):
@@ -139,11 +172,11 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
                 if constant[c]:
                     error[t, c] = CONSTANT_ROUNDINGS * FLOAT32_ROUNDOFF * abs(exact)
                 else:
-                    numerator_err = _plane_error(tx, ty, moved_max, c0 / tw[0], c1 / tw[1], c2 / tw[2], ccx, ccy)
+                    numerator_err = _plane_error(planes[t, 1 + c], x0, y0, ccx, ccy)
                     error[t, c] = (numerator_err + abs(exact) * denominator_err) / (
                         abs(denominator) if denominator != 0 else 1.0) + 2 * FLOAT32_ROUNDOFF * abs(exact)
-            depth[t] = ((lam[0] * tz[0] + lam[2] * tz[2]) + lam[1] * tz[1]) * DEPTH_MAX
-            depth_err[t] = _plane_error(tx, ty, moved_max, tz[0], tz[1], tz[2], ccx, ccy) * DEPTH_MAX
+            depth[t] = ((lam[0] * tz[t, 0] + lam[2] * tz[t, 2]) + lam[1] * tz[t, 1]) * DEPTH_MAX
+            depth_err[t] = _plane_error(planes[t, 5], x0, y0, ccx, ccy) * DEPTH_MAX
         chosen, top = 0, -np.inf
         for t in range(candidates):
             d = distance[t] if fan[t] else -np.inf
