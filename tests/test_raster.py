@@ -496,8 +496,8 @@ def test_the_resolve_kernel_is_the_numpy_resolve(depth_func: int, monkeypatch: p
                 monkeypatch.setattr(framebuffer, "numba_imports", lambda: False)
             fb = Framebuffer(16, 16)
             with np.errstate(invalid="ignore"):             # the NaN depths' cast
-                fb._resolve(replace(first, pixel=np.arange(size)), True, DEPTH_FUNCS[enums.GL_ALWAYS], True)
-                fb._resolve(frags, depth_test, DEPTH_FUNCS[depth_func], depth_write)
+                fb._resolve(replace(first, pixel=np.arange(size)), np.arange(size), True, DEPTH_FUNCS[enums.GL_ALWAYS], True)
+                fb._resolve(frags, np.arange(count), depth_test, DEPTH_FUNCS[depth_func], depth_write)
             monkeypatch.undo()
             buffers.append([fb._color, fb._lo, fb._hi, fb._reasons, fb._depth, fb._depth_lo, fb._depth_hi,
                             fb._depth_key])

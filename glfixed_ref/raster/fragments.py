@@ -54,6 +54,9 @@ class Fragments:
 
     @staticmethod
     def concatenate(parts: Sequence[Fragments]) -> Fragments:
+        """The fragments of ``parts``, one after the other (the one part itself where there is one)."""
+        if len(parts) == 1:
+            return parts[0]
         names = Fragments.__dataclass_fields__
         return Fragments(**{name: np.concatenate([getattr(p, name) for p in parts]) for name in names})
 
@@ -95,17 +98,19 @@ def edge_identities(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return key | 1, side.astype(np.int8)
 
 
-def shared_edges_merged(frags: Fragments) -> Fragments:
+def merge_shared_edges(frags: Fragments) -> np.ndarray:
     """§3.5.1: "if two polygons lie on either side of a common edge (with identical endpoints) on
     which a fragment center lies, then exactly one of the polygons results in the production of
     the fragment".  Two fragments at one pixel, each uncertain only of the same edge, from polygons
     on either side of it, and consecutive in that pixel's primitive order, become one: certainly
     written, with the prediction of the one llvmpipe's rule covers and the hull of both bounds.
-    The later fragment takes the merged values, the earlier is dropped.
+    The later fragment takes the merged values, in place (``frags`` is a draw's own), and the
+    earlier is dropped: returns the rows (F',) int64 of the fragments kept, in order.
     """
+    every = np.arange(len(frags.pixel))
     candidates = np.flatnonzero(frags.edge_key != 0)
     if len(candidates) < 2:
-        return frags
+        return every
     by_pixel = np.lexsort((frags.order, frags.pixel))
     rank = np.empty(len(by_pixel), np.int64)
     rank[by_pixel] = np.arange(len(by_pixel))       # consecutive in a pixel's order <=> ranks differ by 1
@@ -117,22 +122,19 @@ def shared_edges_merged(frags: Fragments) -> Fragments:
     ok = (frags.edge_side[first] != frags.edge_side[later]) & (rank[later] == rank[first] + 1)
     first, later = first[ok], later[ok]
     if not len(first):
-        return frags
-    keep = np.ones(len(frags.pixel), bool)
-    keep[first] = False
-    merged = frags.take(keep)
-    at = (np.cumsum(keep) - 1)[later]               # the later ones' rows in ``merged``
+        return every
     own = frags.covered[first]                      # the earlier one is llvmpipe's
     for name in ("color", "depth", "depth_key"):
         values = getattr(frags, name)
-        getattr(merged, name)[at] = np.where(own[:, None] if values.ndim == 2 else own, values[first], values[later])
-    merged.covered[at] = frags.covered[later] | own
-    merged.certain[at] = True
+        values[later] = np.where(own[:, None] if values.ndim == 2 else own, values[first], values[later])
+    frags.covered[later] |= own
+    frags.certain[later] = True
     differ = np.any((frags.lo[first] != frags.lo[later]) | (frags.hi[first] != frags.hi[later]), axis=1)
-    merged.lo[at] = np.minimum(frags.lo[first], frags.lo[later])
-    merged.hi[at] = np.maximum(frags.hi[first], frags.hi[later])
-    merged.reasons[at] = ((frags.reasons[first] | frags.reasons[later]) & ~np.uint8(EDGE)) | np.where(differ, EDGE, 0).astype(np.uint8)
-    merged.depth_lo[at] = np.minimum(frags.depth_lo[first], frags.depth_lo[later])
-    merged.depth_hi[at] = np.maximum(frags.depth_hi[first], frags.depth_hi[later])
-    return merged
-
+    frags.lo[later] = np.minimum(frags.lo[first], frags.lo[later])
+    frags.hi[later] = np.maximum(frags.hi[first], frags.hi[later])
+    frags.reasons[later] = ((frags.reasons[first] | frags.reasons[later]) & ~np.uint8(EDGE)) | np.where(differ, EDGE, 0).astype(np.uint8)
+    frags.depth_lo[later] = np.minimum(frags.depth_lo[first], frags.depth_lo[later])
+    frags.depth_hi[later] = np.maximum(frags.depth_hi[first], frags.depth_hi[later])
+    keep = np.ones(len(frags.pixel), bool)
+    keep[first] = False
+    return np.flatnonzero(keep)

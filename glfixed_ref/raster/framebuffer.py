@@ -10,7 +10,7 @@ import numpy as np
 
 from ..tiers import numba_imports
 from .depth import DEPTH_FUNCS, DEPTH_MAX, depth_counts_bounds, depth_keys, depth_relation, depth_relations
-from .fragments import DEPTH, TIE, VERTEX, Fragments, shared_edges_merged
+from .fragments import DEPTH, TIE, VERTEX, Fragments, merge_shared_edges
 from .lines import line_fragments
 from .points import point_fragments
 from .polygons import polygon_fragments
@@ -120,8 +120,8 @@ class Framebuffer:
         parts = polygon_fragments(target, polygons) + point_fragments(target, points) + line_fragments(target, lines)
         if not parts:
             return
-        frags = shared_edges_merged(Fragments.concatenate(parts))
-        self._resolve(frags, depth_test, DEPTH_FUNCS[depth_func], depth_test and depth_mask)
+        frags = Fragments.concatenate(parts)
+        self._resolve(frags, merge_shared_edges(frags), depth_test, DEPTH_FUNCS[depth_func], depth_test and depth_mask)
 
     def undefined(self, window_xy: np.ndarray | None = None) -> None:
         """A primitive whose result the spec does not define was drawn: it may have touched any
@@ -173,15 +173,16 @@ class Framebuffer:
 
     # -- per-fragment operations ----------------------------------------------------------------
 
-    def _resolve(self, frags: Fragments, depth_test: bool, passing: int, depth_write: bool) -> None:
-        """§4.1.5 depth test and the colour write, in primitive order at every pixel.
+    def _resolve(self, frags: Fragments, rows: np.ndarray, depth_test: bool, passing: int, depth_write: bool) -> None:
+        """§4.1.5 depth test and the colour write of the fragments ``rows`` (an index array), in
+        primitive order at every pixel.
 
         Fragments are sorted by (pixel, primitive); round k applies every pixel's k-th fragment
         at once, so the loop runs as many times as the deepest pixel has fragments.  The numba
         engine (``resolve_kernel``), where numba imports, applies them one by one in that order:
         the same buffers.
         """
-        sort = np.lexsort((frags.order, frags.pixel))
+        sort = rows[np.lexsort((frags.order[rows], frags.pixel[rows]))]
         if numba_imports():
             from . import resolve_kernel
 

@@ -59,7 +59,7 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     edge = np.where(certain, 0, EDGE).astype(np.uint8)
     certain &= ~optional
     single = np.where(optional | bound_only, -1, single)
-    # The one edge a fragment is uncertain of, where it is one: identified for shared_edges_merged.
+    # The one edge a fragment is uncertain of, where it is one: identified for merge_shared_edges.
     shared = np.flatnonzero(single >= 0)
     of_shared, polygon = np.unique(p[shared], return_inverse=True)
     edge_keys, edge_sides = edge_identities(x[of_shared], y[of_shared])
