@@ -177,38 +177,40 @@ def polygon_cells(sx: Any, sy: Any, bits: int, x: Any, y: Any, exact_x: Any, exa
     return out
 
 
-#: The fewest polygons worth a thread of their own.
-THREAD_MINIMUM = 2048
+#: The fewest cells (pixel centres tested) worth a thread of their own.
+THREAD_MINIMUM = 16384
 
 
 def run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
         bounds: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``coverage.polygon_cells`` of polygons x, y, moved (P, n), n < 8, by ``polygon_setup`` and
-    ``polygon_cells``, ranges of polygons on every thread (``parallel.each``), their cells
-    joined in polygon order: (polygon, x, y, covered, certain, single), each (F,)."""
+    ``polygon_cells``, the polygons cut into ranges of about as many cells each for the threads
+    (``parallel.each``), their cells joined in polygon order: (polygon, x, y, covered, certain,
+    single), each (F,)."""
     x, y, moved = (np.ascontiguousarray(a, np.float64) for a in (x, y, moved))
-
-    def cells_of(begin: int, end: int) -> tuple[np.ndarray, ...]:
-        polygon, *rest = _run(x[begin:end], y[begin:end], moved[begin:end], exact_snapping, bits, width, height,
-                              bounds)
-        return (polygon + begin, *rest)
-
-    parts = each(cells_of, ranges(len(x), THREAD_MINIMUM))
-    return tuple(np.concatenate(arrays) for arrays in zip(*parts)) if len(parts) > 1 else parts[0]  # type: ignore[return-value]
-
-
-def _run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
-         bounds: bool) -> tuple[np.ndarray, ...]:
-    """``run`` of some polygons on this thread."""
     count, n = x.shape
     sx, sy = np.empty((count, n), np.int64), np.empty((count, n), np.int64)
     band_x, band_y, error, sign = np.empty((count, n)), np.empty((count, n)), np.empty((count, n)), np.empty(count)
     first_x, first_y, last_x, last_y = (np.empty(count, np.int64) for _ in range(4))
     polygon_setup(x, y, moved, exact_snapping, bits, width, height, sx, sy, band_x, band_y, error, sign,
                   first_x, first_y, last_x, last_y)
-    cells = int(np.sum(np.maximum(last_x - first_x + 1, 0) * np.maximum(last_y - first_y + 1, 0)))
-    polygon, cell_x, cell_y, single = (np.empty(cells, np.int64) for _ in range(4))
-    covered, certain = np.empty(cells, np.bool_), np.empty(cells, np.bool_)
-    found = polygon_cells(sx, sy, bits, band_x, band_y, x, y, error, sign, first_x, first_y, last_x, last_y, bounds,
-                          polygon, cell_x, cell_y, covered, certain, single)
-    return polygon[:found], cell_x[:found], cell_y[:found], covered[:found], certain[:found], single[:found]
+    cells = np.cumsum(np.maximum(last_x - first_x + 1, 0) * np.maximum(last_y - first_y + 1, 0))
+    total = int(cells[-1]) if count else 0
+    # Each range ends at the first polygon past its share of the cells.
+    parts = len(ranges(total, THREAD_MINIMUM))
+    ends = [int(np.searchsorted(cells, total * k // parts, side="right")) for k in range(1, parts)] + [count]
+    cut = list(zip([0, *ends[:-1]], ends))
+
+    def cells_of(begin: int, end: int) -> tuple[np.ndarray, ...]:
+        size = int(cells[end - 1] - (cells[begin - 1] if begin else 0)) if end > begin else 0
+        polygon, cell_x, cell_y, single = (np.empty(size, np.int64) for _ in range(4))
+        covered, certain = np.empty(size, np.bool_), np.empty(size, np.bool_)
+        part = slice(begin, end)
+        found = polygon_cells(sx[part], sy[part], bits, band_x[part], band_y[part], x[part], y[part], error[part],
+                              sign[part], first_x[part], first_y[part], last_x[part], last_y[part], bounds,
+                              polygon, cell_x, cell_y, covered, certain, single)
+        return (polygon[:found] + begin, cell_x[:found], cell_y[:found], covered[:found], certain[:found],
+                single[:found])
+
+    found = each(cells_of, cut)
+    return tuple(np.concatenate(arrays) for arrays in zip(*found)) if len(found) > 1 else found[0]  # type: ignore[return-value]
