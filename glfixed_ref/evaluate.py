@@ -19,10 +19,10 @@ from typing import Any, cast
 
 import numpy as np
 
+from .parallel import pool, threads
 from .plan import LightProgram, LightUniforms, Plan
 from .tiers import Tier, numba_imports, tier_of
 from .tiers import engine as engine_of
-from .workers import on_every_core
 
 #: Relative error of one basic floating-point operation of a conforming implementation: two
 #: float32 ulps.  (§2.1.1 asks only for "about 1 part in 10^5"; a bound that wide would make
@@ -71,9 +71,15 @@ class MaterialArrays:
     shininess: np.ndarray
 
     def take(self, rows: np.ndarray | slice) -> MaterialArrays:
-        """The material of the vertices ``rows`` (a slice or an index array)."""
-        return MaterialArrays(self.ambient[rows], self.diffuse[rows], self.specular[rows], self.emission[rows],
-                              self.shininess[rows])
+        """The material of the vertices ``rows`` (a slice or an index array); a field one
+        material broadcasts (``numpy.broadcast_to``) stays a broadcast view."""
+        def rows_of(a: np.ndarray) -> np.ndarray:
+            if isinstance(rows, slice) or not (a.ndim and len(a) and a.strides[0] == 0):
+                return a[rows]
+            count = int(np.count_nonzero(rows)) if rows.dtype == bool else len(rows)
+            return np.broadcast_to(a[0], (count,) + a.shape[1:])
+        return MaterialArrays(rows_of(self.ambient), rows_of(self.diffuse), rows_of(self.specular),
+                              rows_of(self.emission), rows_of(self.shininess))
 
 
 @dataclass
@@ -200,12 +206,21 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
 
         nonfinite = compiled.light(plan, eye, normal, material, lit.primary, lit.secondary, not precision.exact)
         if bounds:
+            # As many chunks as threads where there are few vertices, so that each has a share.
+            size = min(chunk, max(1, -(-count // threads())))
+            chunks = [slice(start, start + size) for start in range(0, max(count, 1), size)]
             def bound(rows: slice) -> None:
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
                 _bound_chunk(plan, eye64, np.asarray(normal[rows], dtype=np.float64), _points(eye64),
                              material.take(rows), nonfinite[rows], lit, rows)
-            # The chunks on every core: each writes rows of its own (bounds_kernel releases the GIL).
-            on_every_core(bound, chunks)
+            # The chunks on every core, this thread taking every threads()-th: each writes rows
+            # of its own (bounds_kernel releases the GIL).
+            share = threads()
+            pending = [pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
+            for rows in chunks[::share]:
+                bound(rows)
+            for done in pending:
+                done.result()
         return lit
     chunk_terms = [_light_chunk(plan, eye[rows], normal[rows], material.take(rows),
                                 precision, bounds, terms, lit, rows) for rows in chunks]

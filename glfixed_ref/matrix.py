@@ -9,8 +9,9 @@ import math
 
 import numpy as np
 
-from . import enums, workers
+from . import enums
 from .errors import GLError
+from .parallel import each, ranges
 
 
 def from_gl(values: np.ndarray) -> np.ndarray:
@@ -31,18 +32,23 @@ PRODUCT_ROWS = 16320
 
 def transformed(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     """(N, k) rows, each a column vector v -> (N, k) the rows of M v (``rows @ matrix.T``), float64,
-    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it, the blocks on
-    every core (``workers.on_every_core``, not BLAS's threads).  OpenBLAS runs a block on the
+    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it, the blocks
+    shared among the kernels' threads (``parallel.each``).  numpy's BLAS would split a larger
+    product over every core itself, its threads waiting on each other spinning, so that on a
+    machine where another process held a core each product waited for the thread descheduled
+    there (the feedback of 10^5 points: a median 107 ms, the fastest 13 ms).  A block runs on the
     thread that asks, and gives each row bit for bit what the whole product gives (the same
     kernel sums each row's products, in the same order; never a block of one row, which numpy
     multiplies as a vector, summed in another order)."""
     out = np.empty((len(rows), matrix.shape[0]), dtype=np.result_type(rows, matrix))
     starts = list(range(0, len(rows) - 63, PRODUCT_ROWS)) or [0]
+    ends = [*starts[1:], len(rows)]
 
-    def block(at: slice) -> None:
-        np.matmul(rows[at], matrix.T, out=out[at])
+    def blocks(first: int, last: int) -> None:
+        for start, end in zip(starts[first:last], ends[first:last]):
+            np.matmul(rows[start:end], matrix.T, out=out[start:end])
 
-    workers.on_every_core(block, [slice(start, end) for start, end in zip(starts, [*starts[1:], len(rows)])])
+    each(blocks, ranges(len(starts), 1))
     return out
 
 

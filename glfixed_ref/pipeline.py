@@ -27,7 +27,7 @@ import numpy as np
 
 from . import enums
 from . import matrix as mx
-from .assembly import Assembled, Primitives, are_convex, area_errors, assemble, is_convex, is_planar, signed_areas
+from .assembly import Assembled, Primitives, are_convex, assemble, facings, is_convex, is_planar
 from .clip import Widening, clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
 from .plan import Plan, make_plan
@@ -540,6 +540,16 @@ def _colour_sum(face: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             face[..., PRIMARY_HI] + face[..., SECONDARY_HI])
 
 
+def _vertex_colour_sums(lit: Lit) -> np.ndarray:
+    """(N, 3, 4) float64 each vertex's ``_colour_sum`` of one face's Lit (primary + secondary,
+    and its bounds, summed in float64 as in ``vertex_rows``)."""
+    sums = np.empty((len(lit.primary), 3, 4))
+    for k, (first, second) in enumerate(((lit.primary, lit.secondary), (lit.primary_lo, lit.secondary_lo),
+                                         (lit.primary_hi, lit.secondary_hi))):
+        np.add(first, second, out=sums[:, k], dtype=np.float64)
+    return sums
+
+
 def _colour_sums(rows: np.ndarray, use_back: bool | np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``_colour_sum`` of the vertices ``at`` (any shape of indices into rows (N, k)), each of
     the front's or the back's colours: use_back a bool for all, or a bool array of at's shape.
@@ -720,21 +730,30 @@ class Pipeline:
         if prims.kind != "polygon" and two_sided:
             used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
         front, back = self.lit(vertices, eye, used=used)
-        rows = vertex_rows(clip, front, back, per_pixel, clip_error)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
+        # The vertex rows (what clipping interpolates), made only for what reads them: points,
+        # lines and the primitives that go one by one.
+        rows: np.ndarray | None = None
         if faces is not None:
-            batched, batched_at, polygons = faces.done, faces.drawn, self._batched(faces, rows, prims.split_free)
-        elif prims.kind == "point" and plan is None:
-            batched, batched_at, polygons = self._batched_points(prims, rows, inside)
-        elif prims.kind == "line" and plan is None and ctx.line_width < 1.5:
-            batched, batched_at, polygons = self._batched_lines(prims, rows, inside)
+            batched, batched_at, polygons = faces.done, faces.drawn, self._batched(faces, clip, front, back,
+                                                                                  prims.split_free)
+        else:
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error)
+            if prims.kind == "point" and plan is None:
+                batched, batched_at, polygons = self._batched_points(prims, rows, inside)
+            elif prims.kind == "line" and plan is None and ctx.line_width < 1.5:
+                batched, batched_at, polygons = self._batched_lines(prims, rows, inside)
         pieces: list[tuple[int, list[RasterPrimitive]]] = []
         nonconvex: list[np.ndarray] = []     # window x, y of each nonconvex polygon drawn
-        for k in np.flatnonzero(~batched):
-            drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1, nonconvex)
-            if drawn:
-                pieces.append((int(k), drawn))
+        rest = np.flatnonzero(~batched)
+        if len(rest):
+            rows = vertex_rows(clip, front, back, per_pixel, clip_error) if rows is None else rows
+            for k in rest:
+                drawn = self._primitive(prims.assembled(int(k)), rows, inside, front, back, plan, quad_from_v1,
+                                        nonconvex)
+                if drawn:
+                    pieces.append((int(k), drawn))
         raster = [piece for _, drawn in pieces for piece in drawn] if polygons is None else \
             _in_order(polygons, batched_at, pieces)
         ctx.note_unapplied(UNMODELLED_CAPS)
@@ -824,12 +843,11 @@ class Pipeline:
         n = prims.indices.shape[1]
         vertex_window = self.window(clip)                                # (N, 3), per vertex
         vertex_moved = self.window_errors(clip, clip_error)              # (N,)
-        window, moved, corners = vertex_window[prims.indices], vertex_moved[prims.indices], clip[prims.indices]
-        done = (inside & np.isfinite(vertex_window).all(axis=1))[prims.indices].all(axis=1)
+        usable = inside & np.isfinite(vertex_window).all(axis=1)
+        front, ambiguous, covers, done = facings(vertex_window, self._slack(vertex_window, vertex_moved), clip, usable,
+                                                 prims.indices, ctx.front_face == enums.GL_CCW)
         if n == 4:
-            done &= are_convex(window[..., :2])
-        front, ambiguous = self._facings(window, moved)
-        covers = sum(np.any(corners[:, k] != corners[:, k - 1], axis=1).astype(np.int64) for k in range(n)) >= 3
+            done &= are_convex(vertex_window[prims.indices][..., :2])
         culled, other_culled = self._culled(front), self._culled(~front)
         predicted = np.flatnonzero(done & covers & ~culled)
         other = np.flatnonzero(done & covers & ambiguous & ~other_culled & (culled | two_sided))
@@ -879,13 +897,17 @@ class Pipeline:
         moved = self.window_errors(rows[corner.reshape(-1), CLIP], rows[corner.reshape(-1), CLIP_ERROR])
         return done, drawn, Lines(window[drawn], rows[corner, 3], color, color_lo, color_hi, moved.reshape(-1, 2))
 
-    def _batched(self, faces: _BatchFaces, rows: np.ndarray, split_free: bool) -> Polygons:
+    def _batched(self, faces: _BatchFaces, clip: np.ndarray, front: Lit, back: Lit | None, split_free: bool
+                 ) -> Polygons:
         """The Polygons of the primitives ``_batch_faces`` drew (D), flatshaded (§2.14.7), each
-        with its face's colours; rows: (N, k) the vertex rows."""
+        with its face's colour sums (``_vertex_colour_sums``); clip: (N, 4) the vertices' clip
+        coordinates, front and back their Lits."""
         corner, alternative = faces.corner, faces.alternative
-        use_back = np.broadcast_to(faces.use_back[:, None], corner.shape)
-        return Polygons(faces.window[corner], rows[corner, 3], *_colour_sums(rows, use_back, faces.colour_from),
-                        faces.moved[corner],
+        sums = _vertex_colour_sums(front) if back is None else \
+            np.concatenate([_vertex_colour_sums(front), _vertex_colour_sums(back)])   # the back's rows follow
+        at = faces.colour_from if back is None else faces.colour_from + len(clip) * faces.use_back[:, None]
+        return Polygons(np.take(faces.window, corner, axis=0), np.take(clip[:, 3], corner), np.take(sums, at, axis=0),
+                        np.take(faces.moved, corner),
                         split_free=np.full(len(corner), split_free), bound_only=alternative,
                         optional=faces.optional,
                         bound_reason=np.where(alternative, FACING, SPLIT).astype(np.uint8))
@@ -986,14 +1008,18 @@ class Pipeline:
         §2.14.1's signed area, and ambiguous (...) where that area is within what rounding and
         snapping may change (``assembly.area_errors``; ``moved`` (..., n) px as in ``_facing``;
         None: False)."""
-        ctx = self.ctx
-        area = signed_areas(window[..., :2])
-        front = area > 0 if ctx.front_face == enums.GL_CCW else area < 0
-        if moved is None:
-            return front, np.zeros_like(front)
-        slack = moved + position_error(np.abs(window[..., :2]).max(axis=-1), ctx.framebuffer.rasterizer.subpixel_bits)
-        with np.errstate(invalid="ignore"):
-            return front, np.abs(area) <= area_errors(window[..., :2], slack)
+        shape, n = window.shape[:-2], window.shape[-2]
+        vertices = window.reshape(-1, 3)
+        slack = np.zeros(len(vertices)) if moved is None else self._slack(vertices, moved.reshape(-1))
+        front, ambiguous, _, _ = facings(vertices, slack, np.zeros((len(vertices), 4)), np.ones(len(vertices), bool),
+                                         np.arange(len(vertices)).reshape(-1, n), self.ctx.front_face == enums.GL_CCW)
+        return front.reshape(shape), (ambiguous if moved is not None else np.zeros_like(ambiguous)).reshape(shape)
+
+    def _slack(self, window: np.ndarray, moved: np.ndarray) -> np.ndarray:
+        """(N,) px: how far an implementation's window x and y of vertices at ``window`` (N, 3)
+        may sit from the model's: ``moved`` (N,; ``window_errors``) and any snapping's
+        (``raster.position_error``)."""
+        return moved + position_error(np.abs(window[:, :2]).max(axis=-1), self.ctx.framebuffer.rasterizer.subpixel_bits)
 
     def _culled(self, front: np.ndarray | bool) -> np.ndarray:
         """§3.5.1: whether polygons facing so (front: a bool, or any shape of them) are culled
