@@ -19,7 +19,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from .parallel import pool, threads
+from .parallel import interleaved, threads
 from .plan import LightProgram, LightUniforms, Plan
 from .tiers import Tier, numba_imports, tier_of
 from .tiers import engine as engine_of
@@ -200,30 +200,28 @@ def light_vertices(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: Ma
     precision = tier_of(dtype if tier is None else tier)
     count = eye.shape[0]
     lit = _allocate(count, precision.dtype, bounds)
-    chunks = [slice(start, start + chunk) for start in range(0, max(count, 1), chunk)]
+    # The chunks run on every core (``parallel.interleaved``), each writing rows of its own (the
+    # numba kernels and most of numpy's loops release the GIL); as many chunks as threads where
+    # there are few vertices, so that each thread has a share.
+    size = min(chunk, max(1, -(-count // threads())))
+    chunks = [slice(start, start + size) for start in range(0, max(count, 1), size)]
     if engine_of(precision, terms, engine) == "numba":
         from . import compiled
 
         nonfinite = compiled.light(plan, eye, normal, material, lit.primary, lit.secondary, not precision.exact)
         if bounds:
-            # As many chunks as threads where there are few vertices, so that each has a share.
-            size = min(chunk, max(1, -(-count // threads())))
-            chunks = [slice(start, start + size) for start in range(0, max(count, 1), size)]
             def bound(rows: slice) -> None:
                 eye64 = np.asarray(eye[rows], dtype=np.float64)
                 _bound_chunk(plan, eye64, np.asarray(normal[rows], dtype=np.float64), _points(eye64),
                              material.take(rows), nonfinite[rows], lit, rows)
-            # The chunks on every core, this thread taking every threads()-th: each writes rows
-            # of its own (bounds_kernel releases the GIL).
-            share = threads()
-            pending = [pool().submit(bound, rows) for k, rows in enumerate(chunks) if k % share]
-            for rows in chunks[::share]:
-                bound(rows)
-            for done in pending:
-                done.result()
+            interleaved(bound, chunks)
         return lit
-    chunk_terms = [_light_chunk(plan, eye[rows], normal[rows], material.take(rows),
-                                precision, bounds, terms, lit, rows) for rows in chunks]
+
+    def chunk_of(rows: slice) -> _ChunkTerms | None:
+        with np.errstate(all="ignore"):         # numpy's error state is each thread's own
+            return _light_chunk(plan, eye[rows], normal[rows], material.take(rows), precision, bounds, terms, lit,
+                                rows)
+    chunk_terms = interleaved(chunk_of, chunks)
     if terms:
         _join_terms(lit, [t for t in chunk_terms if t is not None])
     return lit

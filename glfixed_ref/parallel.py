@@ -6,11 +6,12 @@ the cut."""
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache
 from typing import TypeVar
 
+S = TypeVar("S")
 T = TypeVar("T")
 
 
@@ -39,3 +40,12 @@ def each(work: Callable[[int, int], T], cut: list[tuple[int, int]]) -> list[T]:
     pending = [pool().submit(work, begin, end) for begin, end in cut[1:]]
     first = work(*cut[0])
     return [first] + [done.result() for done in pending]
+
+
+def interleaved(work: Callable[[S], T], items: Sequence[S]) -> list[T]:
+    """``work(item)`` of every item, the calling thread taking every ``threads()``-th from the
+    first and ``pool()`` the others; their results in order."""
+    share = threads()
+    pending = {k: pool().submit(work, item) for k, item in enumerate(items) if k % share}
+    mine = {k: work(item) for k, item in enumerate(items) if not k % share}
+    return [mine[k] if k in mine else pending[k].result() for k in range(len(items))]
