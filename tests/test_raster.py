@@ -407,7 +407,7 @@ def test_the_interpolation_kernel_is_the_numpy_interpolation(profile: str, bound
         triples, fan = candidate_triangles(n, split_free and bounds)
         of = rng.integers(0, count, 2 * count)                                        # fragments of each polygon
         cx, cy = cx[of] + rng.integers(-1, 2, len(of)), cy[of] + rng.integers(-1, 2, len(of))
-        args = (target, x, y, z, w, moved, color, of, triples, fan, cx, cy)
+        args = (target, interpolation.Corners(x, y, z, w, moved, color), of, triples, fan, cx, cy)
         kernel = interpolation.interpolate(*args)
         monkeypatch.setattr(interpolation, "numba_imports", lambda: False)
         with np.errstate(invalid="ignore"):                                            # the NaN colours

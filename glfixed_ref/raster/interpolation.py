@@ -5,6 +5,8 @@ interpolated instead and lit by its fragment stage (``primitives.FragmentShader`
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..parallel import each, ranges
@@ -17,26 +19,30 @@ from .profiles import Target
 from .rounding import CONSTANT_ROUNDINGS, FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, color_to_rgba8, rgba8_bounds
 
 
-def interpolate(
-    target: Target,
-    x: np.ndarray,
-    y: np.ndarray,
-    z: np.ndarray,
-    clip_w: np.ndarray,
-    moved: np.ndarray,
-    color: np.ndarray,
-    of: np.ndarray,
-    triples: np.ndarray,
-    fan: np.ndarray,
-    cx: np.ndarray,
-    cy: np.ndarray,
-    shading: tuple[FragmentShader, np.ndarray] | None = None,
-) -> dict[str, np.ndarray]:
+@dataclass(frozen=True)
+class Corners:
+    """The vertices of P polygons of n each, as interpolation takes them: x, y, z, clip_w, moved
+    (P, n) their window x, y (px), z, clip w and ``RasterPrimitive.position_error`` (px); color
+    (P, n, 3, 4) their best, lowest and highest colours."""
+
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    clip_w: np.ndarray
+    moved: np.ndarray
+    color: np.ndarray
+
+    def take(self, rows: np.ndarray) -> Corners:
+        """The polygons ``rows`` (an index array), in that order."""
+        return Corners(self.x[rows], self.y[rows], self.z[rows], self.clip_w[rows], self.moved[rows], self.color[rows])
+
+
+def interpolate(target: Target, corners: Corners, of: np.ndarray, triples: np.ndarray, fan: np.ndarray,
+                cx: np.ndarray, cy: np.ndarray, shading: tuple[FragmentShader, np.ndarray] | None = None
+                ) -> dict[str, np.ndarray]:
     """§3.5.1 eq. 3.4 (perspective-correct barycentric interpolation) over candidate triangles.
 
-    P polygons: x, y, z, clip_w, moved: (P, n) their vertices (moved: their
-    ``RasterPrimitive.position_error``); color: (P, n, 3, 4) best, lowest and highest vertex
-    colours.  F fragments: of (F,) each one's polygon; cx, cy: (F,) its centre.  triples: (T, 3)
+    P polygons: ``corners``.  F fragments: of (F,) each one's polygon; cx, cy: (F,) its centre.  triples: (T, 3)
     the candidate triangles; fan: (T,) which ones llvmpipe uses.  The prediction comes from the
     fan triangle holding the centre; the bounds from every candidate that may hold it.
     shading: per-pixel shading's (FragmentShader of the draw, (F, n, K) each fragment's vertex
@@ -51,8 +57,8 @@ def interpolate(
         out: dict[str, np.ndarray] = {"color": np.empty((count, 4), np.uint8), "lo": np.empty((count, 4), np.uint8),
                "hi": np.empty((count, 4), np.uint8), "reasons": np.empty(count, np.uint8),
                **{name: np.empty(count) for name in ("depth", "depth_lo", "depth_hi", "depth_err")}}
-        x, y, z, clip_w, moved, color, cx, cy = (np.ascontiguousarray(a, np.float64)
-                                                 for a in (x, y, z, clip_w, moved, color, cx, cy))
+        x, y, z, clip_w, moved, color, cx, cy = (np.ascontiguousarray(a, np.float64) for a in (
+            corners.x, corners.y, corners.z, corners.clip_w, corners.moved, corners.color, cx, cy))
         of, triples, fan = np.ascontiguousarray(of, np.int64), np.ascontiguousarray(triples, np.int64), \
             np.ascontiguousarray(fan)
 
@@ -65,7 +71,7 @@ def interpolate(
         each(fragments, ranges(count, interpolation_kernel.THREAD_MINIMUM))
         return out
     value, low, high, error, depth, depth_err, accepted, best = candidate_values(
-        target, x[of], y[of], z[of], clip_w[of], moved[of], color[of], triples, fan, cx, cy, shading)
+        target, corners.take(of), triples, fan, cx, cy, shading)
     rows = np.arange(len(cx))
     chosen = value[rows, best]
     predicted = color_to_rgba8(np.clip(chosen, 0, 1))
@@ -94,23 +100,12 @@ def interpolate(
     }
 
 
-def candidate_values(
-    target: Target,
-    x: np.ndarray,
-    y: np.ndarray,
-    z: np.ndarray,
-    clip_w: np.ndarray,
-    moved: np.ndarray,
-    color: np.ndarray,
-    triples: np.ndarray,
-    fan: np.ndarray,
-    cx: np.ndarray,
-    cy: np.ndarray,
-    shading: tuple[FragmentShader, np.ndarray] | None = None,
-) -> tuple[np.ndarray, ...]:
-    """Each fragment's colour and depth in each of its candidate triangles, by numpy (the
-    arguments are ``interpolate``'s; ``interpolation_kernel`` is numba's engine of the same,
-    without per-pixel shading).
+def candidate_values(target: Target, corners: Corners, triples: np.ndarray, fan: np.ndarray, cx: np.ndarray,
+                     cy: np.ndarray, shading: tuple[FragmentShader, np.ndarray] | None = None
+                     ) -> tuple[np.ndarray, ...]:
+    """Each fragment's colour and depth in each of its candidate triangles, by numpy: the
+    arguments are ``interpolate``'s, ``corners`` each fragment's polygon's (F rows);
+    ``interpolation_kernel`` is numba's engine of the same, without per-pixel shading.
 
     Returns value, low, high, error (F, T, 4): the colour, its lowest and highest value from the
     vertex bounds, and the float32 error of evaluating it; depth, depth_err (F, T) in counts;
@@ -118,7 +113,9 @@ def candidate_values(
     that holds it (the prediction's).  Sums of three terms are written out, in the order the
     numba engine takes them too.
     """
-    tx, ty, tz, tw, tm = (np.take(v, triples, axis=1) for v in (x, y, z, clip_w, moved))  # (F, T, 3)
+    tx, ty, tz, tw, tm = (np.take(v, triples, axis=1)
+                          for v in (corners.x, corners.y, corners.z, corners.clip_w, corners.moved))  # (F, T, 3)
+    color = corners.color
     tc = np.take(color, triples, axis=1).transpose(0, 3, 1, 2, 4)  # (F, 3, T, 3, 4): best, lowest, highest
     ccx, ccy = cx[:, None], cy[:, None]  # (F, 1)
     area = (tx[..., 1] - tx[..., 0]) * (ty[..., 2] - ty[..., 0]) - (tx[..., 2] - tx[..., 0]) * (ty[..., 1] - ty[..., 0])

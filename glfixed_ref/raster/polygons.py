@@ -11,7 +11,7 @@ import numpy as np
 from .coverage import polygon_cells
 from .depth import depth_counts_bounds, depth_keys
 from .fragments import EDGE, FACING, SPLIT, Fragments, edge_identities
-from .interpolation import interpolate
+from .interpolation import Corners, interpolate
 from .primitives import MAX_SPLIT_VERTICES, Polygons, candidate_triangles
 from .profiles import Target
 from .rounding import FLOAT32_ROUNDOFF, PLANE_ROUNDINGS, interpolation_vertices, rgba8_bounds
@@ -69,7 +69,8 @@ def _polygon_group(target: Target, polys: Polygons, orders: np.ndarray, n: int, 
     triples, fan = candidate_triangles(n, split_free and target.bounds)
     shading = None if polys.per_pixel is None else (polys.per_pixel, polys.attributes[p])  # type: ignore[index]
     ix, iy, imoved = interpolation_vertices(target.rasterizer, x, y, moved)
-    frag = interpolate(target, ix, iy, z, clip_w, imoved, color, p, triples, fan, cell_x + 0.5, cell_y + 0.5, shading)
+    frag = interpolate(target, Corners(ix, iy, z, clip_w, imoved, color), p, triples, fan, cell_x + 0.5, cell_y + 0.5,
+                       shading)
     if split_free and n > MAX_SPLIT_VERTICES and polys.per_pixel is None:
         low, high = color[p, :, 1].min(axis=1), color[p, :, 2].max(axis=1)  # (F, 4) the vertex colours' hull
         hull_lo, hull_hi = rgba8_bounds(low, high, PLANE_ROUNDINGS * FLOAT32_ROUNDOFF * np.abs(high))
