@@ -102,6 +102,7 @@ the first evaluation by this engine (``tiers.engine``), and without numba the ti
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -114,7 +115,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from .evaluate import MaterialArrays, _uniform
-from .parallel import pool, threads
+from .parallel import each, threads
 from .plan import LightProgram, LightUniforms, Plan
 
 # Columns of the kernel's per-light uniforms (float32) and flags (uint8).
@@ -360,11 +361,7 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
         inputs = (_flat(_eye32(eye[rows])), _flat(np.ascontiguousarray(normal[rows], dtype=np.float32)),
                   _flat(colours), shininess, *arguments, _flat(primary[rows]), _flat(secondary[rows]),
                   nonfinite[rows])
-        first, *others = _ranges(len(nonfinite[rows]))
-        pending = [pool().submit(run, *inputs, *bounds) for bounds in others]
-        run(*inputs, *first)
-        for done in pending:
-            done.result()
+        each(functools.partial(run, *inputs), _ranges(len(nonfinite[rows])))
     return nonfinite
 
 

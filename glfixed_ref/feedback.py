@@ -64,8 +64,7 @@ class FeedbackBuffer:
         if self.overflow:
             return
         count, n = window.shape[:2]
-        stride = (2 if kind == "polygon" else 1) + n * self.vertex_values
-        fits = min(count, (len(self.values) - self.count) // stride)
+        stride, fits = self._room(kind, count, n)
         whole, cut = slice(0, fits), slice(fits, fits + 1)
         self._fill(self.values[self.count:self.count + fits * stride].reshape(fits, stride), kind,
                    window[whole], clip_w[whole], color[whole], None if reset is None else reset[whole])
@@ -98,8 +97,7 @@ class FeedbackBuffer:
         from . import feedback_kernel
 
         count, n = sources.shape
-        stride = (2 if kind == "polygon" else 1) + n * self.vertex_values
-        fits = min(count, (len(self.values) - self.count) // stride)
+        stride, fits = self._room(kind, count, n)
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
         whole = slice(0, fits)
         feedback_kernel.fill(self.values[self.count:self.count + fits * stride].reshape(fits, stride),
@@ -110,6 +108,12 @@ class FeedbackBuffer:
         self.count += fits * stride
         if fits < count:
             numpy_path(slice(fits, fits + 1))      # the one cut where the buffer ends
+
+    def _room(self, kind: str, count: int, n: int) -> tuple[int, int]:
+        """The values one of ``count`` primitives of n vertices takes (its token, a polygon's
+        vertex count, its vertices), and how many of them the buffer has room for."""
+        stride = (2 if kind == "polygon" else 1) + n * self.vertex_values
+        return stride, min(count, (len(self.values) - self.count) // stride)
 
     @property
     def vertex_values(self) -> int:

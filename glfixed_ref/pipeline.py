@@ -550,17 +550,11 @@ def _vertex_colour_sums(lit: Lit) -> np.ndarray:
     return sums
 
 
-def _colour_sums(rows: np.ndarray, use_back: bool | np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``_colour_sum`` of the vertices ``at`` (any shape of indices into rows (N, k)), each of
-    the front's or the back's colours: use_back a bool for all, or a bool array of at's shape.
+def _colour_sums(rows: np.ndarray, at: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``_colour_sum`` of the front's colours of the vertices ``at`` (any shape of indices into
+    rows (N, k)), as points and lines take them (§2.14.1: two-sided lighting is for polygons).
     Summed once a vertex, then gathered; returns three (*at.shape, 4)."""
-    one = _uniform(use_back)
-    if one is not None:
-        primary, low, high = _colour_sum(_face(rows, one))
-        return primary[at], low[at], high[at]
-    both = np.concatenate([rows[:, FRONT:FRONT + FACE_COLUMNS], rows[:, BACK:BACK + FACE_COLUMNS]])   # (2N, 24)
-    primary, low, high = _colour_sum(both)
-    at = at + len(rows) * np.asarray(use_back)          # the back's rows follow the front's
+    primary, low, high = _colour_sum(_face(rows, False))
     return primary[at], low[at], high[at]
 
 
@@ -790,11 +784,11 @@ class Pipeline:
         use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
         if prims.kind == "polygon":
             clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
-            corners = gathered(window, idx)                                   # (C, n, 3)
-            facing, ambiguous = self._facings(corners, self.window_errors(clip, clip_error)[idx])
+            slack = self._slack(window, self.window_errors(clip, clip_error))
+            facing, ambiguous, _, _ = facings(window, slack, clip, finite, idx, self._counter_clockwise())
             together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
-                together &= are_convex(corners[..., :2])
+                together &= are_convex(gathered(window, idx)[..., :2])
             use_back = (back is not None) & ~facing
             drawn = ~self._culled(facing)
         done = np.zeros(len(prims), bool)
@@ -845,7 +839,7 @@ class Pipeline:
         vertex_moved = self.window_errors(clip, clip_error)              # (N,)
         usable = inside & np.isfinite(vertex_window).all(axis=1)
         front, ambiguous, covers, done = facings(vertex_window, self._slack(vertex_window, vertex_moved), clip, usable,
-                                                 prims.indices, ctx.front_face == enums.GL_CCW)
+                                                 prims.indices, self._counter_clockwise())
         if n == 4:
             done &= are_convex(vertex_window[prims.indices][..., :2])
         culled, other_culled = self._culled(front), self._culled(~front)
@@ -874,7 +868,7 @@ class Pipeline:
         finite = np.isfinite(window).all(axis=1)
         drawn = np.flatnonzero(inside[at] & finite)
         vertex = at[drawn]
-        color, color_lo, color_hi = _colour_sums(rows, False, vertex)
+        color, color_lo, color_hi = _colour_sums(rows, vertex)
         points = Points(window[drawn], color, color_lo, color_hi,
                         self.window_errors(rows[vertex, CLIP], rows[vertex, CLIP_ERROR]), self.ctx.point_size)
         return ~inside[at] | finite, drawn, points
@@ -893,7 +887,7 @@ class Pipeline:
         corner = ends[drawn]
         colour_from = (np.broadcast_to(prims.provoking[drawn][:, None], corner.shape)
                        if self.ctx.shade_model == enums.GL_FLAT else corner)
-        color, color_lo, color_hi = _colour_sums(rows, False, colour_from)
+        color, color_lo, color_hi = _colour_sums(rows, colour_from)
         moved = self.window_errors(rows[corner.reshape(-1), CLIP], rows[corner.reshape(-1), CLIP_ERROR])
         return done, drawn, Lines(window[drawn], rows[corner, 3], color, color_lo, color_hi, moved.reshape(-1, 2))
 
@@ -995,25 +989,21 @@ class Pipeline:
 
     def _facing(self, window: np.ndarray, moved: np.ndarray | None = None) -> Facing:
         """A polygon's Facing from its window coordinates (n, 3) (§2.14.1's signed area, §3.5.1's
-        culling); ``moved`` (n,) px: how far the vertex transform's rounding may move each vertex
-        (``window_errors``), snapping and the viewport's rounding coming on top."""
-        fronts, ambiguous = self._facings(window[None], None if moved is None else moved[None])
+        culling; ``assembly.facings``); ``moved`` (n,) px: how far the vertex transform's
+        rounding may move each vertex (``window_errors``), snapping and the viewport's rounding
+        coming on top (None: no ambiguity)."""
+        n = len(window)
+        slack = np.zeros(n) if moved is None else self._slack(window, moved)
+        fronts, ambiguous, _, _ = facings(window, slack, np.zeros((n, 4)), np.ones(n, bool), np.arange(n)[None],
+                                          self._counter_clockwise())
         front = bool(fronts[0])
         if moved is None:
             return Facing(front, bool(self._culled(front)))
         return Facing(front, bool(self._culled(front)), bool(ambiguous[0]), bool(self._culled(not front)))
 
-    def _facings(self, window: np.ndarray, moved: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """Polygons' facing from their window coordinates (..., n, 3): front (...) bool by
-        §2.14.1's signed area, and ambiguous (...) where that area is within what rounding and
-        snapping may change (``assembly.area_errors``; ``moved`` (..., n) px as in ``_facing``;
-        None: False)."""
-        shape, n = window.shape[:-2], window.shape[-2]
-        vertices = window.reshape(-1, 3)
-        slack = np.zeros(len(vertices)) if moved is None else self._slack(vertices, moved.reshape(-1))
-        front, ambiguous, _, _ = facings(vertices, slack, np.zeros((len(vertices), 4)), np.ones(len(vertices), bool),
-                                         np.arange(len(vertices)).reshape(-1, n), self.ctx.front_face == enums.GL_CCW)
-        return front.reshape(shape), (ambiguous if moved is not None else np.zeros_like(ambiguous)).reshape(shape)
+    def _counter_clockwise(self) -> bool:
+        """§2.14.1: whether a counter-clockwise polygon faces front (glFrontFace)."""
+        return bool(self.ctx.front_face == enums.GL_CCW)
 
     def _slack(self, window: np.ndarray, moved: np.ndarray) -> np.ndarray:
         """(N,) px: how far an implementation's window x and y of vertices at ``window`` (N, 3)
