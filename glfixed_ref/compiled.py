@@ -3,7 +3,7 @@
     c = e_cm + a_cm * a_cs + sum_i att_i * spot_i * (a_cm * a_cli + (n . VP_i) d_cm * d_cli
                                                     + f_i * (n . h_i)^s_rm * s_cm * s_cli)
 
-``light`` splits the vertices into one run per CPU (``threads``, a thread pool; the kernel
+``light`` splits the vertices into one run per CPU (``parallel.each``, a thread pool; the kernel
 releases the GIL).  The kernel takes its run in blocks of BLOCK vertices (the fast tier:
 FAST_BLOCK); in each block, over the Program's lights, each light's flags (positional, spot,
 attenuated, ambient, diffuse, specular) decide at run time which of its factors and terms it
@@ -115,7 +115,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from .evaluate import MaterialArrays, _uniform
-from .parallel import each, threads
+from .parallel import each, parts
 from .plan import LightProgram, LightUniforms, Plan
 
 # Columns of the kernel's per-light uniforms (float32) and flags (uint8).
@@ -339,7 +339,7 @@ def powers(fast: bool) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
 def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArrays,
           primary: np.ndarray, secondary: np.ndarray, fast: bool) -> np.ndarray:
     """Light N vertices with one face's material (§2.14.1) in float32, as the float32 tier
-    (``fast`` False) or the fast tier does, on ``threads()`` threads.
+    (``fast`` False) or the fast tier does, on ``parallel.threads()`` threads.
 
     eye: (N, 4) eye-coordinate positions (homogeneous); normal: (N, 3) eye-coordinate normals;
     material: (N, 4) colours and (N,) shininess (broadcast views of one material cost nothing).
@@ -386,11 +386,11 @@ def _eye_points(eye: Any) -> Any:
 
 def _ranges(count: int) -> list[tuple[int, int]]:
     """[begin, end) of each thread's vertices: whole blocks, THREAD_MINIMUM vertices or more
-    each (one range for few vertices)."""
-    parts = max(1, min(threads(), count // THREAD_MINIMUM))
+    each (one range for few vertices; ``parallel.parts``)."""
+    cut = parts(count, THREAD_MINIMUM)
     blocks = -(-count // BLOCK)
-    cuts = [min(count, blocks * part // parts * BLOCK) for part in range(parts + 1)]
-    return [(cuts[part], cuts[part + 1]) for part in range(parts)]
+    cuts = [min(count, blocks * part // cut * BLOCK) for part in range(cut + 1)]
+    return [(cuts[part], cuts[part + 1]) for part in range(cut)]
 
 
 def _flat(a: np.ndarray) -> np.ndarray:

@@ -26,12 +26,17 @@ def pool() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max_workers=max(1, threads() - 1), thread_name_prefix="glfixed-kernel")
 
 
+def parts(count: int, minimum: int) -> int:
+    """Into how many parts ``count`` items go: up to ``threads()``, each of at least ``minimum``
+    (one for few items)."""
+    return max(1, min(threads(), count // max(minimum, 1)))
+
+
 def ranges(count: int, minimum: int) -> list[tuple[int, int]]:
-    """[begin, end) of up to ``threads()`` near-equal parts of ``count`` items, each of at least
-    ``minimum`` (one range for few items)."""
-    parts = max(1, min(threads(), count // max(minimum, 1)))
-    cuts = [count * part // parts for part in range(parts + 1)]
-    return [(cuts[part], cuts[part + 1]) for part in range(parts)]
+    """[begin, end) of the ``parts`` near-equal parts of ``count`` items."""
+    cut = parts(count, minimum)
+    cuts = [count * part // cut for part in range(cut + 1)]
+    return [(cuts[part], cuts[part + 1]) for part in range(cut)]
 
 
 def each(work: Callable[[int, int], T], cut: list[tuple[int, int]]) -> list[T]:

@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from ..kernel_math import maximum, minimum
-from ..parallel import each, ranges
+from ..parallel import each, parts
 from .coverage import MARGIN_CAP
 from .rounding import FLOAT32_ROUNDOFF
 
@@ -197,8 +197,8 @@ def run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, b
     cells = np.cumsum(np.maximum(last_x - first_x + 1, 0) * np.maximum(last_y - first_y + 1, 0))
     total = int(cells[-1]) if count else 0
     # Each range ends at the first polygon past its share of the cells.
-    parts = len(ranges(total, THREAD_MINIMUM))
-    ends = [int(np.searchsorted(cells, total * k // parts, side="right")) for k in range(1, parts)] + [count]
+    share = parts(total, THREAD_MINIMUM)
+    ends = [int(np.searchsorted(cells, total * k // share, side="right")) for k in range(1, share)] + [count]
     cut = list(zip([0, *ends[:-1]], ends))
 
     def cells_of(begin: int, end: int) -> tuple[np.ndarray, ...]:
