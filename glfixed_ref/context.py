@@ -1075,10 +1075,9 @@ class Context:
         arrays = self._enabled_arrays()
         vertex = arrays[enums.GL_VERTEX_ARRAY]
         coordinates = vertex.rows()[indices]
-        positions = np.zeros((len(coordinates), 4))
-        positions[:, 3] = 1.0
-        for axis in range(vertex.size):     # a column at a time: quicker in numpy
-            positions[:, axis] = coordinates[:, axis]
+        positions = np.empty((len(coordinates), 4))
+        for axis in range(4):               # a column at a time: quicker in numpy
+            positions[:, axis] = coordinates[:, axis] if axis < vertex.size else (0.0, 0.0, 0.0, 1.0)[axis]
         normals = colors = None
         if enums.GL_NORMAL_ARRAY in arrays:
             normal = arrays[enums.GL_NORMAL_ARRAY]
@@ -1342,7 +1341,7 @@ class Context:
         color_rows = None if colors is None else _batch_rows("colors", colors, (4,), len(rows))
         given = UNSPECIFIED_NORMAL | (0 if color_rows is None else UNSPECIFIED_COLOR)
         vertices = self._vertices(rows, normal_rows, color_rows, self.unspecified & ~given)
-        _, _, _, front, back = self.pipeline.light(vertices, bounds=bool(bounds))
+        front, back = self.pipeline.light(vertices, bounds=bool(bounds))
         def of(lit: Lit | None, name: str, wanted: bool = True) -> np.ndarray | None:
             return getattr(lit, name) if lit is not None and wanted else None
         return Lighting(front.primary, of(back, "primary"), front.secondary, of(back, "secondary"),

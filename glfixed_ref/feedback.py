@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import enums
+from .parallel import each, ranges
 from .tiers import numba_imports
 
 #: Feedback types (§5.3 Table 5.2): (has z, has w, has colour).
@@ -99,12 +100,16 @@ class FeedbackBuffer:
         count, n = sources.shape
         stride, fits = self._room(kind, count, n)
         has_z, has_w, has_color = FEEDBACK_TYPES[self.kind]
-        whole = slice(0, fits)
-        feedback_kernel.fill(self.values[self.count:self.count + fits * stride].reshape(fits, stride),
-                             _TOKENS[kind], enums.GL_LINE_RESET_TOKEN,
-                             np.zeros(0, bool) if reset is None else reset[whole], kind == "polygon", window, clip,
-                             front, front if back is None else back, sources[whole], colour_sources[whole],
-                             use_back[whole], has_z, has_w, has_color, self.kind in _TEXTURE_TYPES)
+        out = self.values[self.count:self.count + fits * stride].reshape(fits, stride)
+
+        def fill(begin: int, end: int) -> None:     # each range of primitives writes its own rows
+            rows = slice(begin, end)
+            feedback_kernel.fill(out[rows], _TOKENS[kind], enums.GL_LINE_RESET_TOKEN,
+                                 np.zeros(0, bool) if reset is None else reset[rows], kind == "polygon", window,
+                                 clip, front, front if back is None else back, sources[rows], colour_sources[rows],
+                                 use_back[rows], has_z, has_w, has_color, self.kind in _TEXTURE_TYPES)
+
+        each(fill, ranges(fits, feedback_kernel.PRIMITIVES_MINIMUM))
         self.count += fits * stride
         if fits < count:
             numpy_path(slice(fits, fits + 1))      # the one cut where the buffer ends

@@ -17,6 +17,10 @@ from typing import Any
 
 import numba
 
+#: Fewest primitives a thread's range of ``FeedbackBuffer.indexed_primitives`` takes (a thread's
+#: hand-off costs some 20 us, a point's values some 10 ns).
+PRIMITIVES_MINIMUM = 8192
+
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def fill(out: Any, token: float, reset_token: float, reset: Any, polygon: bool, window: Any, clip: Any, front: Any,

@@ -6,6 +6,7 @@ GL passes matrices in column-major order: ``from_gl(m16)`` and ``to_gl(M)`` conv
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -30,25 +31,36 @@ def to_gl(matrix: np.ndarray) -> np.ndarray:
 PRODUCT_ROWS = 16320
 
 
+def blocks(count: int, size: int = PRODUCT_ROWS) -> list[tuple[int, int]]:
+    """[start, end) of the blocks of ``count`` rows that products take: ``size`` rows each (a
+    multiple of 64), the last taking the fewer than 64 rows after it, so that no block is one
+    row (numpy multiplies one row as a vector, summed in another order) unless ``count`` is."""
+    starts = list(range(0, count - 63, size)) or [0]
+    return list(zip(starts, [*starts[1:], count]))
+
+
+def in_blocks(work: Callable[[int, int], object], count: int, size: int = PRODUCT_ROWS) -> None:
+    """``work(start, end)`` of every block of ``count`` rows (``blocks``), the blocks shared
+    among the kernels' threads (``parallel.each``), each thread taking its blocks in turn."""
+    cut = blocks(count, size)
+
+    def run(first: int, last: int) -> None:
+        for start, end in cut[first:last]:
+            work(start, end)
+
+    each(run, ranges(len(cut), 1))
+
+
 def transformed(rows: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     """(N, k) rows, each a column vector v -> (N, k) the rows of M v (``rows @ matrix.T``), float64,
-    PRODUCT_ROWS at a time, the last block taking the fewer than 64 rows after it, the blocks
-    shared among the kernels' threads (``parallel.each``).  numpy's BLAS would split a larger
-    product over every core itself, its threads waiting on each other spinning, so that on a
-    machine where another process held a core each product waited for the thread descheduled
-    there (the feedback of 10^5 points: a median 107 ms, the fastest 13 ms).  A block runs on the
-    thread that asks, and gives each row bit for bit what the whole product gives (the same
-    kernel sums each row's products, in the same order; never a block of one row, which numpy
-    multiplies as a vector, summed in another order)."""
+    a block of rows at a time (``in_blocks``).  numpy's BLAS would split a larger product over
+    every core itself, its threads waiting on each other spinning, so that on a machine where
+    another process held a core each product waited for the thread descheduled there (the
+    feedback of 10^5 points: a median 107 ms, the fastest 13 ms).  A block runs on the thread
+    that asks, and gives each row bit for bit what the whole product gives (the same kernel sums
+    each row's products, in the same order; ``blocks`` never makes a block of one row)."""
     out = np.empty((len(rows), matrix.shape[0]), dtype=np.result_type(rows, matrix))
-    starts = list(range(0, len(rows) - 63, PRODUCT_ROWS)) or [0]
-    ends = [*starts[1:], len(rows)]
-
-    def blocks(first: int, last: int) -> None:
-        for start, end in zip(starts[first:last], ends[first:last]):
-            np.matmul(rows[start:end], matrix.T, out=out[start:end])
-
-    each(blocks, ranges(len(starts), 1))
+    in_blocks(lambda start, end: np.matmul(rows[start:end], matrix.T, out=out[start:end]), len(rows))
     return out
 
 
@@ -148,20 +160,19 @@ def normal_matrix(modelview: np.ndarray) -> np.ndarray:
             return np.full((3, 3), np.nan)
 
 
-def eye_normals(normals: np.ndarray, modelview: np.ndarray, normalize: bool, rescale: bool) -> np.ndarray:
-    """Object normals (N, 3) -> eye normals (N, 3) as §2.11.3 defines them.
+def normal_rows(normals: np.ndarray, inverse_t: np.ndarray, normalize: bool, rescale: bool, out: np.ndarray) -> None:
+    """Object normals (n, 3) -> their eye normals (§2.11.3) into out (n, 3); inverse_t: the
+    modelview's ``normal_matrix``; a block of ``blocks`` (never one row of more).
 
     n' = N @ n; with GL_RESCALE_NORMAL, n' *= f with f = 1 / sqrt(m31^2 + m32^2 + m33^2), the
     m3j being the third row of the inverse of the upper-left 3x3 (that is, the length of the
     transformed (0, 0, 1)); with GL_NORMALIZE, n' /= |n'|.  A zero normal under GL_NORMALIZE
     gives NaN: the spec leaves it undefined.
     """
-    inverse_t = normal_matrix(modelview)
-    out = transformed(normals, inverse_t)
-    if rescale and not normalize:
-        third_row = inverse_t[:, 2]          # the third row of the inverse, i.e. N's third column
-        out = out / np.sqrt(np.dot(third_row, third_row))
-    if normalize:
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out = out / np.linalg.norm(out, axis=1, keepdims=True)
-    return out
+    with np.errstate(all="ignore"):      # NaN and Inf are undefined, not errors (on any thread)
+        np.matmul(normals, inverse_t.T, out=out)
+        if rescale and not normalize:
+            third_row = inverse_t[:, 2]          # the third row of the inverse, i.e. N's third column
+            out /= np.sqrt(np.dot(third_row, third_row))
+        if normalize:
+            out /= np.linalg.norm(out, axis=1, keepdims=True)

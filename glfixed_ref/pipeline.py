@@ -30,7 +30,7 @@ from . import matrix as mx
 from .assembly import Assembled, Primitives, are_convex, assemble, facings, is_convex, is_planar
 from .clip import Widening, clip_line, clip_polygon, inside_volume
 from .evaluate import REASON_UNDEFINED, Lit, MaterialArrays, light_vertices
-from .plan import Plan, make_plan
+from .plan import Plan, make_plan, plan_key
 from .raster import (
     FACING,
     FLOAT32_ROUNDOFF,
@@ -124,6 +124,16 @@ class Vertices:
         """The vertices ``rows`` (an index array), in that order."""
         return Vertices(self.positions[rows], self.normals[rows], self.colors[rows], self.front.take(rows),
                         self.back.take(rows), self.unspecified[rows])
+
+
+@dataclass
+class Transformed:
+    """A batch's vertices through the vertex stage's products (§2.10, §2.11.3): eye (N, 4) and
+    clip (N, 4) coordinates, float64; normals (N, 3) the eye normals, None with lighting off."""
+
+    eye: np.ndarray
+    clip: np.ndarray
+    normals: np.ndarray | None
 
 
 @dataclass
@@ -584,6 +594,8 @@ class Pipeline:
     def __init__(self, ctx: Context, record_terms: bool) -> None:
         self.ctx = ctx
         self.record_terms = record_terms
+        #: The last Plan made and the state it was made from (``plan``).
+        self._plan: tuple[bytes, Plan] | None = None
         #: What feedback wrote, in order: each draw's vertices (``feedback_records`` gives them one
         #: by one) and None for each glPassThrough.
         self.feedback_sources: list[VertexRecords | BatchRecords | None] = []
@@ -602,29 +614,44 @@ class Pipeline:
                 for record in ([None] if item is None else item.records())]
 
     def light(self, vertices: Vertices, bounds: bool | None = None, used: tuple[np.ndarray, np.ndarray] | None = None
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, Lit, Lit | None]:
-        """Eye (N, 4), clip (N, 4) coordinates, the clip coordinates' rounding error (N, 4,
-        ``clip_errors``) and the front (and back) lit colours of a batch's vertices; the colours'
-        bounds computed where ``bounds`` (None: where the context computes them).  used: the
-        vertices (N,) bool whose front and whose back colours the draw reads (``_BatchFaces.used``);
-        the others' colours are NaN.  None: every vertex's."""
-        eye, clip = self.transform(vertices)
-        clip_error = clip_errors(vertices.positions, self.ctx.modelview, self.ctx.projection)
-        return (eye, clip, clip_error, *self.lit(vertices, eye, bounds, used))
+              ) -> tuple[Lit, Lit | None]:
+        """The front (and back) lit colours of a batch's vertices, as a draw lights them; the
+        colours' bounds computed where ``bounds`` (None: where the context computes them).  used:
+        the vertices (N,) bool whose front and whose back colours the draw reads
+        (``_BatchFaces.used``); the others' colours are NaN.  None: every vertex's."""
+        return self.lit(vertices, self.transform(vertices), bounds, used)
 
-    def transform(self, vertices: Vertices) -> tuple[np.ndarray, np.ndarray]:
-        """Eye (N, 4) and clip (N, 4) coordinates of a batch's vertices (§2.10)."""
+    def transform(self, vertices: Vertices) -> Transformed:
+        """A batch's vertices through the vertex stage's products (§2.10; §2.11.3's eye normals
+        with lighting on), a block of rows at a time (``matrix.in_blocks``): each block's three
+        products while its rows are in the caches, where each product of the whole batch went
+        through memory (10^5 vertices: 1.4 ms instead of 3.1 on two cores).  Each row is bit for
+        bit the whole product's (``matrix.blocks``)."""
         ctx = self.ctx
-        with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
-            eye = mx.transformed(vertices.positions, ctx.modelview)
-            clip = mx.transformed(eye, ctx.projection)
-        return eye, clip
+        positions, modelview, projection = vertices.positions, ctx.modelview, ctx.projection
+        dtype = np.result_type(positions, modelview)
+        eye, clip = np.empty((len(positions), 4), dtype), np.empty((len(positions), 4), dtype)
+        normals = np.empty((len(positions), 3)) if ctx.is_on(enums.GL_LIGHTING) else None
+        inverse_t = mx.normal_matrix(modelview)
+        normalize, rescale = ctx.is_on(enums.GL_NORMALIZE), ctx.is_on(enums.GL_RESCALE_NORMAL)
 
-    def lit(self, vertices: Vertices, eye: np.ndarray, bounds: bool | None = None,
+        def block(start: int, end: int) -> None:
+            rows = slice(start, end)
+            with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
+                np.matmul(positions[rows], modelview.T, out=eye[rows])
+                np.matmul(eye[rows], projection.T, out=clip[rows])
+            if normals is not None:
+                mx.normal_rows(vertices.normals[rows], inverse_t, normalize, rescale, normals[rows])
+
+        mx.in_blocks(block, len(positions))
+        return Transformed(eye, clip, normals)
+
+    def lit(self, vertices: Vertices, transformed: Transformed, bounds: bool | None = None,
             used: tuple[np.ndarray, np.ndarray] | None = None, front_only: bool = False) -> tuple[Lit, Lit | None]:
-        """The front (and, with two-sided lighting, the back) colours of a batch's vertices, eye
-        (N, 4) their eye coordinates (§2.14.1); ``bounds`` and ``used`` as ``light`` takes them;
-        ``front_only``: the front's alone (None for the back), all that points and lines take."""
+        """The front (and, with two-sided lighting, the back) colours of a batch's vertices
+        (§2.14.1), ``transformed`` their eye coordinates and normals; ``bounds`` and ``used`` as
+        ``light`` takes them; ``front_only``: the front's alone (None for the back), all that
+        points and lines take."""
         ctx = self.ctx
         bounds = ctx.bounds if bounds is None else bounds
         colors, unspecified = vertices.colors, vertices.unspecified
@@ -633,8 +660,8 @@ class Pipeline:
             zero = np.zeros_like(color)
             unlit = Lit(color, zero, color, color, zero, zero, np.zeros(len(color), np.uint8))
             return _unspecified(unlit, (unspecified & UNSPECIFIED_COLOR) != 0), None
-        with np.errstate(all="ignore"):
-            normals = self.normals(vertices)
+        eye, normals = transformed.eye, transformed.normals
+        assert normals is not None      # computed with lighting on
         plan = self.plan()
 
         def light(normal: np.ndarray, material: MaterialArrays, rows: np.ndarray | None) -> Lit:
@@ -663,19 +690,18 @@ class Pipeline:
         back = None if back is None else _unspecified(back, (unspecified & reaching(1)) != 0)
         return front, back
 
-    def normals(self, vertices: Vertices) -> np.ndarray:
-        """(N, 3) eye normals of a batch's vertices as the vertex stage uses them (§2.11.3)."""
-        ctx = self.ctx
-        return mx.eye_normals(vertices.normals, ctx.modelview,
-                              ctx.is_on(enums.GL_NORMALIZE), ctx.is_on(enums.GL_RESCALE_NORMAL))
-
     def plan(self) -> Plan:
-        """The context's lighting state compiled (``plan.py``)."""
+        """The context's lighting state compiled (``plan.py``): the last draw's Plan while the
+        state it was made from is the same (``plan_key``; a draw of 100 points spent a fifth of
+        its time making it again)."""
         ctx = self.ctx
-        return make_plan(ctx.lights, [ctx.is_on(enums.GL_LIGHT0 + i) for i in range(len(ctx.lights))],
-                         ctx.light_model)
+        enabled = [ctx.is_on(enums.GL_LIGHT0 + i) for i in range(len(ctx.lights))]
+        key = plan_key(ctx.lights, enabled, ctx.light_model)
+        if self._plan is None or self._plan[0] != key:
+            self._plan = (key, make_plan(ctx.lights, enabled, ctx.light_model))
+        return self._plan[1]
 
-    def per_pixel(self, vertices: Vertices, eye: np.ndarray) -> np.ndarray | None:
+    def per_pixel(self, vertices: Vertices, transformed: Transformed) -> np.ndarray | None:
         """Per-pixel shading's vertex columns (eye position, normal, front and back material;
         N rows), or None when the batch is shaded per vertex (Gouraud, or lighting off)."""
         ctx = self.ctx
@@ -683,9 +709,10 @@ class Pipeline:
             raise ValueError(f"Context.shading: got {ctx.shading!r}; expected one of {', '.join(SHADINGS)}")
         if ctx.shading != "phong" or not ctx.is_on(enums.GL_LIGHTING):
             return None
+        eye, normals = transformed.eye, transformed.normals
+        assert normals is not None      # computed with lighting on
         with np.errstate(all="ignore"):
             position = eye[:, :3] / eye[:, 3:4]
-            normals = self.normals(vertices)
         faces = [material_columns(material) for material in (vertices.front, vertices.back)]
         return np.hstack([position, normals, *faces])
 
@@ -701,8 +728,9 @@ class Pipeline:
         prims = assemble(batch.mode, len(batch))
         if shared is not None:
             prims = prims.gathered(shared)
-        eye, clip = self.transform(vertices)
-        per_pixel = self.per_pixel(vertices, eye)
+        transformed = self.transform(vertices)
+        clip = transformed.clip
+        per_pixel = self.per_pixel(vertices, transformed)
         plan = self.plan() if per_pixel is not None else None
         inside = inside_volume(clip)
         # The prediction splits quad strips and polygons as a fan from the first vertex, GL_QUADS
@@ -711,7 +739,7 @@ class Pipeline:
         quad_from_v1 = batch.mode == enums.GL_QUADS and ctx.framebuffer.rasterizer.quad_from_v1(
             batch.elements, not np.all(inside))
         if feedback:
-            self._feedback_draw(prims, vertices, eye, clip, per_pixel, inside, plan, quad_from_v1)
+            self._feedback_draw(prims, vertices, transformed, per_pixel, inside, plan, quad_from_v1)
             return
         clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
         two_sided = ctx.is_on(enums.GL_LIGHTING) and ctx.light_model.two_side
@@ -722,8 +750,8 @@ class Pipeline:
         # (§2.14.1: two-sided lighting is for polygons).
         used = None if faces is None else faces.used(prims, two_sided)
         if prims.kind != "polygon" and two_sided:
-            used = (np.ones(len(eye), bool), np.zeros(len(eye), bool))
-        front, back = self.lit(vertices, eye, used=used)
+            used = (np.ones(len(clip), bool), np.zeros(len(clip), bool))
+        front, back = self.lit(vertices, transformed, used=used)
         batched, batched_at = np.zeros(len(prims), bool), np.zeros(0, np.int64)
         polygons: Polygons | Points | Lines | None = None
         # The vertex rows (what clipping interpolates), made only for what reads them: points,
@@ -756,32 +784,35 @@ class Pipeline:
         for window_xy in nonconvex:
             ctx.framebuffer.undefined(window_xy)
 
-    def _feedback_draw(self, prims: Primitives, vertices: Vertices, eye: np.ndarray, clip: np.ndarray,
+    def _feedback_draw(self, prims: Primitives, vertices: Vertices, transformed: Transformed,
                        per_pixel: np.ndarray | None, inside: np.ndarray, plan: Plan | None, quad_from_v1: bool) -> None:
         """§5.3: a draw in feedback mode, its primitives in order.  Those that need no clipping
         and whose facing rounding cannot turn (every point, line, triangle and convex quad inside
         the view volume, of finite window coordinates and an area clear of 0) are written
         together straight from the vertices' arrays, flatshaded (§2.14.7), faced and culled
         (§2.14.1, §3.5.1) by masks; the rest one by one (``_primitive``), between them, from the
-        vertex rows (``vertex_rows``, made only for them).  vertices: the draw's; eye, clip: (N, 4)
-        their eye and clip coordinates; per_pixel: per-pixel shading's columns (N, ...) or None;
+        vertex rows (``vertex_rows``, made only for them).  vertices: the draw's; transformed:
+        their coordinates and normals (``transform``); per_pixel: per-pixel shading's columns (N, ...) or None;
         inside: (N,) bool."""
         ctx = self.ctx
         # Every vertex is lit (its record names its colours), a point's or a line's front alone
         # (§2.14.1: two-sided lighting is for polygons).
-        front, back = self.lit(vertices, eye, front_only=prims.kind != "polygon")
+        front, back = self.lit(vertices, transformed, front_only=prims.kind != "polygon")
+        clip = transformed.clip
         # The clip coordinates' error: polygons' facing needs it; the rest only in vertex rows.
         clip_error: np.ndarray | None = None
         n = prims.indices.shape[1]
-        candidates = np.flatnonzero(inside[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
-        idx = prims.indices[candidates]                                       # (C, n)
+        window = self.window(clip)                                            # (N, 3)
+        finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
+        # The candidates: primitives of up to four vertices, each inside the view volume and of
+        # finite window coordinates (all of a draw's, commonly: its own arrays, not gathered).
+        candidates = np.flatnonzero((inside & finite)[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
+        idx = prims.indices if len(candidates) == len(prims) else prims.indices[candidates]    # (C, n)
         # The vertex whose colours each vertex takes: its own, or under GL_FLAT the provoking one's.
         flat = ctx.shade_model == enums.GL_FLAT
         colours = np.broadcast_to(prims.provoking[candidates][:, None], idx.shape) if flat else idx
-        window = self.window(clip)                                            # (N, 3)
-        finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
-        together = finite[idx].all(axis=1)
-        use_back, drawn = np.zeros(len(candidates), bool), np.ones(len(candidates), bool)
+        together, drawn = np.ones(len(candidates), bool), np.ones(len(candidates), bool)
+        use_back = np.zeros(len(candidates), bool)
         if prims.kind == "polygon":
             clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
             slack = self._slack(window, self.window_errors(clip, clip_error))

@@ -116,6 +116,19 @@ def make_plan(lights: Sequence[Light], enabled: Sequence[bool], model: LightMode
     return Plan(program, tuple(uniforms), model.ambient.copy())
 
 
+def plan_key(lights: Sequence[Light], enabled: Sequence[bool], model: LightModel) -> bytes:
+    """All that ``make_plan`` (specialized) reads of the state, as bytes: equal keys make
+    bitwise equal Plans."""
+    def values(light: Light) -> list[np.ndarray]:
+        return [light.ambient, light.diffuse, light.specular, light.position, light.spot_direction,
+                np.array([light.spot_exponent, light.spot_cutoff], np.float64), light.attenuation]
+    state = [np.array([bool(on) for on in enabled], np.bool_), model.ambient,
+             np.array([model.local_viewer, model.color_control], np.int64)]
+    state += [array for light, on in zip(lights, enabled) if on for array in values(light)]
+    return b"".join(np.ascontiguousarray(array, np.float64 if array.dtype.kind == "f" else array.dtype).tobytes()
+                    for array in state)
+
+
 @lru_cache(maxsize=1024)
 def _program(lights: tuple[LightProgram, ...], local_viewer: bool, separate: bool) -> Program:
     """One Program object per key, so identical states share it (and its identity)."""

@@ -268,8 +268,11 @@ class ClientArray:
         return (values - self.size) // self.step + 1 if values >= self.size else 0
 
     def rows(self) -> np.ndarray:
-        """(count, size) the elements as they are now: a view of ``data`` where it is contiguous."""
+        """(count, size) the elements as they are now: a view of ``data`` where it is contiguous
+        (a C-contiguous one where the elements are packed, ``step == size``)."""
         flat = self.data.reshape(-1)
         if flat.size < self.size:
             return np.empty((0, self.size), self.data.dtype)
+        if self.step == self.size:
+            return flat[:self.count() * self.size].reshape(-1, self.size)
         return np.lib.stride_tricks.sliding_window_view(flat, self.size)[::self.step][: self.count()]

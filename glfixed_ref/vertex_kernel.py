@@ -5,7 +5,8 @@ one loop over the vertices instead of a dozen numpy passes and their temporaries
 The arithmetic is the numpy path's, operation for operation and in the same order, in IEEE
 double precision without contraction (``fastmath`` off); a division by a zero w gives numpy's
 infinities and NaNs (``error_model="numpy"``).  So both answers are bitwise the numpy path's
-(``tests/test_model_pipeline.py`` compares the two).
+(``tests/test_model_pipeline.py`` compares the two).  Each vertex is its own, so the rows are cut
+into ranges run on every core (``parallel.each``), each writing its own rows of the answer.
 
 Imported only where numba imports (``tiers.numba_imports``).  Module-level and cached on disk
 (``cache=True``), closing over nothing.
@@ -18,29 +19,47 @@ from typing import Any
 import numba
 import numpy as np
 
+from .parallel import each, ranges
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def inside_volume(clip: Any) -> Any:
+#: Fewest vertices a range of one thread takes (a thread's hand-off costs some 20 us, a vertex
+#: some 5 ns of either pass).
+ROWS_MINIMUM = 16384
+
+
+def inside_volume(clip: np.ndarray) -> np.ndarray:
     """(N,) bool: -w <= x, y, z <= w for clip (N, 4) float64, each tested as w + c >= 0 and
     w - c >= 0 (a NaN is outside)."""
     inside = np.empty(clip.shape[0], np.bool_)
-    for k in range(clip.shape[0]):
-        w = clip[k, 3]
-        inside[k] = (w + clip[k, 0] >= 0) & (w - clip[k, 0] >= 0) & (w + clip[k, 1] >= 0) \
-            & (w - clip[k, 1] >= 0) & (w + clip[k, 2] >= 0) & (w - clip[k, 2] >= 0)
+    each(lambda begin, end: _inside_rows(clip, inside, begin, end), ranges(clip.shape[0], ROWS_MINIMUM))
     return inside
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def window(clip: Any, x: float, y: float, half_width: float, half_height: float, half_depth: float,
-           middle: float) -> Any:
+def window(clip: np.ndarray, x: float, y: float, half_width: float, half_height: float, half_depth: float,
+           middle: float) -> np.ndarray:
     """(N, 3) float64 window coordinates of clip (N, 4) float64: (x_c / w_c + 1) half_width + x,
     (y_c / w_c + 1) half_height + y, z_c / w_c half_depth + middle (§2.11.1; the viewport's
     half extents, the depth range's half width and middle, px and depth units)."""
     out = np.empty((clip.shape[0], 3))
-    for k in range(clip.shape[0]):
+    each(lambda begin, end: _window_rows(clip, x, y, half_width, half_height, half_depth, middle, out, begin, end),
+         ranges(clip.shape[0], ROWS_MINIMUM))
+    return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _inside_rows(clip: Any, inside: Any, begin: int, end: int) -> None:
+    """``inside_volume`` of the rows [begin, end), into inside."""
+    for k in range(begin, end):
+        w = clip[k, 3]
+        inside[k] = (w + clip[k, 0] >= 0) & (w - clip[k, 0] >= 0) & (w + clip[k, 1] >= 0) \
+            & (w - clip[k, 1] >= 0) & (w + clip[k, 2] >= 0) & (w - clip[k, 2] >= 0)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _window_rows(clip: Any, x: float, y: float, half_width: float, half_height: float, half_depth: float,
+                 middle: float, out: Any, begin: int, end: int) -> None:
+    """``window`` of the rows [begin, end), into out."""
+    for k in range(begin, end):
         w = clip[k, 3]
         out[k, 0] = (clip[k, 0] / w + 1) * half_width + x
         out[k, 1] = (clip[k, 1] / w + 1) * half_height + y
         out[k, 2] = clip[k, 2] / w * half_depth + middle
-    return out

@@ -440,7 +440,7 @@ def _white_spot() -> Light:
 
 
 UNDEFINED = {
-    # GL_NORMALIZE of a zero normal divides by zero (§2.11.3): matrix.eye_normals gives NaN.
+    # GL_NORMALIZE of a zero normal divides by zero (§2.11.3): matrix.normal_rows gives NaN.
     "zero normal under GL_NORMALIZE": lambda s: replace(s, normals=np.full((1, 3), np.nan)),
     "light at the vertex": lambda s: replace(s, vertices=np.array([[0.0, 0.0, 1.0, 1.0]])),
     "all attenuation zero": lambda s: replace(s, lights=[replace(s.lights[0], attenuation=np.zeros(3))]),

@@ -11,6 +11,7 @@ feedback buffer holds float32, so comparisons allow float32 rounding and nothing
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
 import mpmath
@@ -522,3 +523,41 @@ def test_a_vertex_exactly_on_the_axis_of_a_cutoff_0_spot_is_inside(light: Sequen
     normal = [-c / np.linalg.norm(direction) for c in direction]
     assert lit(ctx, normal, vertex) == f32([0.5, 0.5, 0.5, 1])
     assert lit(ctx, normal, (vertex[0], vertex[1] + 0.01, vertex[2])) == f32([0, 0, 0, 1])
+
+
+def test_a_draw_reuses_the_plan_only_while_its_state_is_the_same() -> None:
+    """``Pipeline.plan`` keeps the last Plan while ``plan.plan_key`` is equal: every parameter
+    ``make_plan`` reads, changed between two draws, gives a new Plan equal to one made afresh;
+    a light that is off is not read."""
+    from glfixed_ref import enums as E
+    from glfixed_ref.plan import make_plan
+
+    ctx = Context(4, 4)
+    ctx.glEnable(E.GL_LIGHTING)
+    ctx.glEnable(E.GL_LIGHT0)
+    first = ctx.pipeline.plan()
+    assert ctx.pipeline.plan() is first
+    ctx.glLightfv(E.GL_LIGHT3, E.GL_DIFFUSE, [0.5, 0.5, 0.5, 1.0])      # off: not read
+    assert ctx.pipeline.plan() is first
+    changes = [("glLightfv", E.GL_LIGHT0, E.GL_AMBIENT, [0.1, 0.0, 0.0, 1.0]),
+               ("glLightfv", E.GL_LIGHT0, E.GL_DIFFUSE, [0.2, 0.0, 0.0, 1.0]),
+               ("glLightfv", E.GL_LIGHT0, E.GL_SPECULAR, [0.3, 0.0, 0.0, 1.0]),
+               ("glLightfv", E.GL_LIGHT0, E.GL_POSITION, [1.0, 2.0, 3.0, 1.0]),
+               ("glLightfv", E.GL_LIGHT0, E.GL_SPOT_DIRECTION, [0.0, 1.0, 0.0]),
+               ("glLightf", E.GL_LIGHT0, E.GL_SPOT_EXPONENT, 3.0),
+               ("glLightf", E.GL_LIGHT0, E.GL_SPOT_CUTOFF, 45.0),
+               ("glLightf", E.GL_LIGHT0, E.GL_LINEAR_ATTENUATION, 0.5),
+               ("glLightModelfv", E.GL_LIGHT_MODEL_AMBIENT, [0.0, 0.3, 0.0, 1.0]),
+               ("glLightModeli", E.GL_LIGHT_MODEL_LOCAL_VIEWER, 1),
+               ("glLightModeli", E.GL_LIGHT_MODEL_COLOR_CONTROL, E.GL_SEPARATE_SPECULAR_COLOR),
+               ("glEnable", E.GL_LIGHT3)]
+    for name, *args in changes:
+        before = ctx.pipeline.plan()
+        getattr(ctx, name)(*args)
+        after = ctx.pipeline.plan()
+        assert after is not before, name
+        fresh = make_plan(ctx.lights, [ctx.is_on(E.GL_LIGHT0 + i) for i in range(len(ctx.lights))], ctx.light_model)
+        assert after.program is fresh.program and np.array_equal(after.scene_ambient, fresh.scene_ambient), name
+        assert len(after.lights) == len(fresh.lights) and all(
+            np.array_equal(getattr(ours, f.name), getattr(theirs, f.name))
+            for ours, theirs in zip(after.lights, fresh.lights) for f in dataclasses.fields(ours)), name

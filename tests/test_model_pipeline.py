@@ -8,6 +8,7 @@ exactly as an application would.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from fractions import Fraction
@@ -1107,8 +1108,9 @@ EDGE_CLIPS = np.array([[0.5, -0.5, 0.25, 1.0], [1.0, -1.0, 1.0, 1.0], [1.0000001
 
 def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch) -> None:
     """The numba engine of the view-volume test and the window coordinates (``vertex_kernel``)
-    gives, bitwise, what the numpy passes give: random clip coordinates, in and out of the volume,
-    and the edge cases, under a viewport and depth range that are not the defaults."""
+    gives, bitwise, what the numpy passes give, whole or cut into ranges: random clip coordinates,
+    in and out of the volume, and the edge cases, under a viewport and depth range that are not
+    the defaults."""
     pytest.importorskip("numba")
     from glfixed_ref import clip as clip_module
     from glfixed_ref import pipeline
@@ -1119,10 +1121,13 @@ def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch
     ctx.glViewport(3, -5, 37, 21)
     ctx.glDepthRange(0.25, 0.9)
     kernel = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
+    from glfixed_ref import vertex_kernel
+    monkeypatch.setattr(vertex_kernel, "ROWS_MINIMUM", 7)        # cut into every thread's range
+    cut = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
     monkeypatch.setattr(clip_module, "numba_imports", lambda: False)
     monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
     numpy_answer = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
-    for got, expected in zip(kernel, numpy_answer):
+    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
         assert got.dtype == expected.dtype and got.shape == expected.shape
         assert np.array_equal(got.view(np.uint8), expected.view(np.uint8))
     assert 0 < np.count_nonzero(kernel[0]) < len(clip)
@@ -1135,7 +1140,8 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
     writes, bitwise, the buffer the numpy path writes, and the same records (float64 and float32
     colours): points, line strips
     and loops (reset tokens), two-sided triangles facing both ways under GL_FLAT, and quads, some
-    vertices outside the view volume or at w = 0; and a buffer that ends inside a primitive."""
+    vertices outside the view volume or at w = 0; and a buffer that ends inside a primitive; the
+    kernels whole and cut into ranges."""
     pytest.importorskip("numba")
     from conformance import frames
     from glfixed_ref import clip as clip_module
@@ -1163,10 +1169,14 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
         count = ctx.glRenderMode(gl.GL_RENDER)
         return buffer.copy(), count, ctx.feedback_records()
 
+    from glfixed_ref import feedback_kernel, vertex_kernel
     kernel = [run(size) for size in (1 << 14, 301)]
+    monkeypatch.setattr(feedback_kernel, "PRIMITIVES_MINIMUM", 5)     # cut into every thread's range
+    monkeypatch.setattr(vertex_kernel, "ROWS_MINIMUM", 7)
+    kernel += [run(size) for size in (1 << 14, 301)]
     for module in (clip_module, pipeline, feedback_module):
         monkeypatch.setattr(module, "numba_imports", lambda: False)
-    for (buffer, count, records), (numpy_buffer, numpy_count, numpy_records) in zip(kernel, [run(1 << 14), run(301)]):
+    for (buffer, count, records), (numpy_buffer, numpy_count, numpy_records) in zip(kernel, [run(1 << 14), run(301)] * 2):
         assert count == numpy_count and np.array_equal(buffer.view(np.uint32), numpy_buffer.view(np.uint32))
         assert len(records) == len(numpy_records)
         for record, other in zip(records, numpy_records):
@@ -1180,7 +1190,8 @@ def test_products_a_block_of_rows_at_a_time_are_the_whole_product() -> None:
     """``matrix.transformed`` (products of PRODUCT_ROWS rows, each on the calling thread) gives,
     bitwise, the whole product ``rows @ M.T``: 4 x 4 and 3 x 3 matrices, row counts around the
     blocks' ends (a block of one row would differ: numpy takes it as a vector), coordinates over
-    twenty orders of magnitude, float32 rows."""
+    twenty orders of magnitude, float32 rows; and the eye normals (``matrix.normal_rows``, with
+    and without GL_NORMALIZE and GL_RESCALE_NORMAL) a block at a time, those of the whole."""
     from glfixed_ref import matrix
 
     rng = np.random.default_rng(11)
@@ -1193,3 +1204,11 @@ def test_products_a_block_of_rows_at_a_time_are_the_whole_product() -> None:
             for given in (rows, rows.astype(np.float32)):
                 got, whole = matrix.transformed(given, m), given @ m.T
                 assert got.dtype == whole.dtype and np.array_equal(got.view(np.uint64), whole.view(np.uint64))
+        # The eye normals (§2.11.3) a block at a time (``Pipeline.transform``): those of the whole.
+        normals, modelview = rows[:, :3] if k == 4 else rows, rng.normal(size=(4, 4))
+        for normalize, rescale in itertools.product((False, True), repeat=2):
+            whole, got, inverse_t = np.empty((count, 3)), np.empty((count, 3)), matrix.normal_matrix(modelview)
+            matrix.normal_rows(normals, inverse_t, normalize, rescale, whole)
+            for start, end in matrix.blocks(count):
+                matrix.normal_rows(normals[start:end], inverse_t, normalize, rescale, got[start:end])
+            assert np.array_equal(got.view(np.uint64), whole.view(np.uint64))

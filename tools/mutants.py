@@ -67,7 +67,7 @@ MUTANTS = (
            'enums.GL_AMBIENT_AND_DIFFUSE: ("ambient", "diffuse"),', 'enums.GL_AMBIENT_AND_DIFFUSE: ("diffuse",),',
            select=("material/*",)),
     Mutant("GL_NORMALIZE ignored (§2.11.3)", "glfixed_ref/matrix.py",
-           "    if normalize:\n        with np.errstate", "    if False:\n        with np.errstate",
+           "        if normalize:\n            out /=", "        if False:\n            out /=",
            select=("rescale/*",)),
 )
 
