@@ -14,7 +14,7 @@ a block computes, each light prefetches a part of the next block's inputs and ou
 caches (``_prefetcher``), so that a block's copies in and out do not wait on memory (at 10^6
 vertices on one thread, 10% of the float32 tier's time and 15% of the fast tier's).  The kernel
 is compiled per tier and per material layout (one for all vertices, or one per vertex), for
-float32 inputs only (``light`` converts others as ``evaluate`` would), never per Program: one
+float32 inputs only (``light`` converts others as ``evaluate`` would, INPUT_ROWS at a time), never per Program: one
 body (``_light_blocks``) with the tier and the layout as constant arguments, compiled with each
 tier's flags (``_jit``), and four module-level kernels that call it, which close over nothing and
 so are found in numba's disk cache (``cache=True``) by every later process: a fresh process loads
@@ -131,10 +131,12 @@ BLOCK = 256
 FAST_BLOCK = 128
 #: The fewest vertices worth a thread of their own (fewer run in the calling thread).
 THREAD_MINIMUM = 16384
-#: Vertices per kernel call where every vertex has its own material (its float32 copies, with
-#: the eye points' and normals', 92 bytes a vertex, are made per call), so that memory stays
-#: bounded; with one material for all, the float32 copies of eye points and normals (28 bytes a
-#: vertex, half the float64 inputs') are made once for all vertices.
+#: Vertices a kernel call takes (a multiple of BLOCK): their float32 eye points and normals
+#: (28 bytes a vertex) are made just before, into two arrays each thread keeps for its calls,
+#: and are still in the core's L2 cache when the kernel reads them.
+INPUT_ROWS = 8192
+#: Vertices whose float32 material copies (68 bytes a vertex) are made at a time, where every
+#: vertex has its own material, so that memory stays bounded; one material for all is copied once.
 MATERIAL_CHUNK = 65536
 #: The fast tier's LLVM fast-math flags: contraction to fused multiply-add, reassociation,
 #: reciprocals (estimates), signed zeros and approximate functions; not ``nnan``/``ninf``, under
@@ -358,30 +360,57 @@ def light(plan: Plan, eye: np.ndarray, normal: np.ndarray, material: MaterialArr
     for start in range(0, count, step):
         rows = slice(start, start + step)
         colours, shininess = _material(material, rows, uniform)
-        inputs = (_flat(_eye32(eye[rows])), _flat(np.ascontiguousarray(normal[rows], dtype=np.float32)),
-                  _flat(colours), shininess, *arguments, _flat(primary[rows]), _flat(secondary[rows]),
-                  nonfinite[rows])
-        each(functools.partial(run, *inputs), _ranges(len(nonfinite[rows])))
+        each(functools.partial(_light_range, run, eye[rows], normal[rows], colours, shininess, arguments,
+                               primary[rows], secondary[rows], nonfinite[rows]),
+             _ranges(len(nonfinite[rows])))
     return nonfinite
 
 
-def _eye32(eye: np.ndarray) -> np.ndarray:
+def _light_range(run: Callable[..., None], eye: np.ndarray, normal: np.ndarray, colours: np.ndarray,
+                 shininess: np.ndarray, arguments: tuple[Any, ...], primary: np.ndarray, secondary: np.ndarray,
+                 nonfinite: np.ndarray, begin: int, end: int) -> None:
+    """``light``'s vertices [begin, end) of one material chunk (colours (M, 4, 4), shininess
+    (M,): M = 1 for one material for all), INPUT_ROWS at a time: their float32 inputs into two
+    small arrays (in the caches when the kernel reads them, the same memory for every call),
+    then the kernel ``run`` on them, into the rows of primary, secondary and nonfinite."""
+    points, normals = np.empty((INPUT_ROWS, 4), np.float32), np.empty((INPUT_ROWS, 3), np.float32)
+    for first in range(begin, end, INPUT_ROWS):
+        part = slice(first, min(end, first + INPUT_ROWS))
+        size = part.stop - first
+        material = (colours, shininess) if len(shininess) == 1 else (colours[part], shininess[part])
+        run(_flat(_eye32(eye[part], points[:size])), _flat(_normals32(normal[part], normals[:size])),
+            _flat(material[0]), material[1], *arguments, _flat(primary[part]), _flat(secondary[part]),
+            nonfinite[part], 0, size)
+
+
+def _eye32(eye: np.ndarray, into: np.ndarray | None = None) -> np.ndarray:
     """(C, 4) float32 eye coordinates whose (x, y, z)/w in float32 is the float32 tier's V
     (``evaluate._points`` in float64, rounded): float32 ``eye`` as it is (its float32 quotient
-    is the rounded float64 one), other types divided here in float64, with w = 1 (``_eye_points``)."""
+    is the rounded float64 one), other types divided here in float64, with w = 1 (``_eye_points``),
+    into ``into`` (C, 4) float32 where given."""
     if eye.dtype == np.float32:
         return np.ascontiguousarray(eye)
-    return _eye_points(np.asarray(eye, dtype=np.float64))
+    points = np.empty((len(eye), 4), np.float32) if into is None else into
+    _eye_points(np.asarray(eye, dtype=np.float64), points)
+    return points
+
+
+def _normals32(normal: np.ndarray, into: np.ndarray) -> np.ndarray:
+    """(C, 3) float32 normals, each rounded once: float32 ``normal`` as it is, others into
+    ``into`` (C, 3) float32."""
+    if normal.dtype == np.float32:
+        return np.ascontiguousarray(normal)
+    into[...] = normal
+    return into
 
 
 @_jit(fast=False, cache=True)
-def _eye_points(eye: Any) -> Any:
-    """``_eye32`` of float64 eye (C, 4): each of x, y, z divided by w in float64, rounded once."""
-    points = np.empty((eye.shape[0], 4), dtype=np.float32)
+def _eye_points(eye: Any, points: Any) -> None:
+    """``_eye32`` of float64 eye (C, 4) into points (C, 4) float32: each of x, y, z divided by w
+    in float64, rounded once, and w = 1."""
     for k in range(eye.shape[0]):
         w = eye[k, 3]
         points[k, 0], points[k, 1], points[k, 2], points[k, 3] = eye[k, 0] / w, eye[k, 1] / w, eye[k, 2] / w, 1
-    return points
 
 
 def _ranges(count: int) -> list[tuple[int, int]]:

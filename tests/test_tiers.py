@@ -274,7 +274,7 @@ def test_numba_engine_bounds_and_reasons_are_the_numpy_engines(tier: str) -> Non
 @pytest.mark.parametrize("tier", ["float32", "fast"])
 def test_numba_engine_does_not_depend_on_the_split(tier: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """The kernel's colours are the same however the vertices are split: over threads, and into
-    kernel calls (material chunks, float64 inputs); each vertex is lit on its own."""
+    kernel calls (material chunks, the float32 inputs' parts); each vertex is lit on its own."""
     needs("numba")
     from glfixed_ref import compiled
 
@@ -285,6 +285,13 @@ def test_numba_engine_does_not_depend_on_the_split(tier: str, monkeypatch: pytes
     monkeypatch.setattr(compiled, "MATERIAL_CHUNK", 37)
     split = light_vertices(plan, eye, normal, material, tier=tier, bounds=False, engine="numba")
     assert np.array_equal(colours(whole), colours(split))
+    one_material = material.take(np.zeros(len(eye), np.int64))      # the first vertex's, for all
+    whole_one = light_vertices(plan, eye, normal, one_material, tier=tier, bounds=False, engine="numba")
+    monkeypatch.setattr(compiled, "INPUT_ROWS", 5)      # kernel calls of 5 vertices, in each material chunk
+    split = light_vertices(plan, eye, normal, material, tier=tier, bounds=False, engine="numba")
+    assert np.array_equal(colours(whole), colours(split))
+    split = light_vertices(plan, eye, normal, one_material, tier=tier, bounds=False, engine="numba")
+    assert np.array_equal(colours(whole_one), colours(split))
 
 
 def test_the_kernels_eye_points_are_the_float64_points_rounded() -> None:
