@@ -506,9 +506,9 @@ def test_the_resolve_kernel_is_the_numpy_resolve(depth_func: int, monkeypatch: p
 
 
 def test_the_raster_kernels_do_not_depend_on_the_threads(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Coverage and interpolation cut into ranges for the threads (``parallel.each``) give,
-    bitwise, what one range gives: a draw of 300 triangles cut in 1 and in 3, every range as
-    small as one polygon or fragment may be."""
+    """Coverage (its setup and its cells) and interpolation cut into ranges for the threads
+    (``parallel.each``) give, bitwise, what one range gives: a draw of 300 triangles cut in 1 and
+    in 3, every range as small as one polygon or fragment may be."""
     pytest.importorskip("numba")
     from glfixed_ref import parallel
     from glfixed_ref.raster import coverage_kernel, interpolation_kernel
@@ -523,6 +523,7 @@ def test_the_raster_kernels_do_not_depend_on_the_threads(monkeypatch: pytest.Mon
     for cut in (1, 3):
         monkeypatch.setattr(parallel, "threads", lambda cut=cut: cut)
         monkeypatch.setattr(coverage_kernel, "THREAD_MINIMUM", 1)
+        monkeypatch.setattr(coverage_kernel, "SETUP_MINIMUM", 1)
         monkeypatch.setattr(interpolation_kernel, "THREAD_MINIMUM", 1)
         fb = Framebuffer(24, 24)
         fb.draw(polys, True, enums.GL_LESS, True)

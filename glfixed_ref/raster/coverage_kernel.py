@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from ..kernel_math import maximum, minimum
-from ..parallel import each, parts
+from ..parallel import each, parts, ranges
 from .coverage import MARGIN_CAP
 from .rounding import FLOAT32_ROUNDOFF
 
@@ -39,30 +39,31 @@ def window_error(coord: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def band_positions(x: Any, y: Any, moved: Any, exact_snapping: bool, bits: int, band_x: Any, band_y: Any,
+def band_positions(x: Any, y: Any, moved: Any, p: int, exact_snapping: bool, bits: int, band_x: Any, band_y: Any,
                    error: Any) -> float:
-    """``coverage.band_vertices`` of one polygon, x, y, moved (n,): fills band_x, band_y, error
-    (n,) and returns the winding sign of band_x, band_y, +1.0 or -1.0."""
-    n = len(x)
+    """``coverage.band_vertices`` of the polygon in row p of x, y, moved (P, n): fills row p of
+    band_x, band_y, error (P, n) and returns the winding sign of its band_x, band_y, +1.0 or
+    -1.0 (rows indexed in place: a row's view would cost two atomic reference counts)."""
+    n = x.shape[1]
     step = 2.0**-bits
     if exact_snapping:
         for i in range(n):
-            ex, ey = window_error(x[i]) + moved[i], window_error(y[i]) + moved[i]
-            lo_x, hi_x = np.rint((x[i] - ex) / step), np.rint((x[i] + ex) / step)
-            lo_y, hi_y = np.rint((y[i] - ey) / step), np.rint((y[i] + ey) / step)
-            band_x[i], band_y[i] = (lo_x + hi_x) * (step / 2), (lo_y + hi_y) * (step / 2)
-            error[i] = maximum((hi_x - lo_x) * (step / 2), (hi_y - lo_y) * (step / 2))
+            ex, ey = window_error(x[p, i]) + moved[p, i], window_error(y[p, i]) + moved[p, i]
+            lo_x, hi_x = np.rint((x[p, i] - ex) / step), np.rint((x[p, i] + ex) / step)
+            lo_y, hi_y = np.rint((y[p, i] - ey) / step), np.rint((y[p, i] + ey) / step)
+            band_x[p, i], band_y[p, i] = (lo_x + hi_x) * (step / 2), (lo_y + hi_y) * (step / 2)
+            error[p, i] = maximum((hi_x - lo_x) * (step / 2), (hi_y - lo_y) * (step / 2))
     else:
-        largest_x, largest_y = abs(x[0]), abs(y[0])
+        largest_x, largest_y = abs(x[p, 0]), abs(y[p, 0])
         for i in range(1, n):
-            largest_x, largest_y = maximum(largest_x, abs(x[i])), maximum(largest_y, abs(y[i]))
+            largest_x, largest_y = maximum(largest_x, abs(x[p, i])), maximum(largest_y, abs(y[p, i]))
         shared = 2.0 ** -(bits + 1) + window_error(maximum(largest_x, largest_y))
         for i in range(n):
-            band_x[i], band_y[i], error[i] = x[i], y[i], shared + moved[i]
+            band_x[p, i], band_y[p, i], error[p, i] = x[p, i], y[p, i], shared + moved[p, i]
     area = 0.0                           # numpy's sum of fewer than 8 terms: in order, from 0
     for i in range(n):
         j = (i + 1) % n
-        area += band_x[i] * band_y[j] - band_x[j] * band_y[i]
+        area += band_x[p, i] * band_y[p, j] - band_x[p, j] * band_y[p, i]
     return -1.0 if area < 0 else 1.0
 
 
@@ -89,7 +90,7 @@ def polygon_setup(x: Any, y: Any, moved: Any, exact_snapping: bool, bits: int, w
                 j = n - 1 - k
                 sx[p, k], sx[p, j] = sx[p, j], sx[p, k]
                 sy[p, k], sy[p, j] = sy[p, j], sy[p, k]
-        sign[p] = band_positions(x[p], y[p], moved[p], exact_snapping, bits, band_x[p], band_y[p], error[p])
+        sign[p] = band_positions(x, y, moved, p, exact_snapping, bits, band_x, band_y, error)
         reach = maximum(abs(band_x[p, 0] - x[p, 0]), abs(band_y[p, 0] - y[p, 0])) + error[p, 0]
         low_x, low_y, high_x, high_y = x[p, 0], y[p, 0], x[p, 0], y[p, 0]
         for k in range(1, n):
@@ -179,21 +180,28 @@ def polygon_cells(sx: Any, sy: Any, bits: int, x: Any, y: Any, exact_x: Any, exa
 
 #: The fewest cells (pixel centres tested) worth a thread of their own.
 THREAD_MINIMUM = 16384
+#: The fewest polygons whose setup (``polygon_setup``) is worth a thread of their own.
+SETUP_MINIMUM = 2048
 
 
 def run(x: np.ndarray, y: np.ndarray, moved: np.ndarray, exact_snapping: bool, bits: int, width: int, height: int,
         bounds: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``coverage.polygon_cells`` of polygons x, y, moved (P, n), n < 8, by ``polygon_setup`` and
-    ``polygon_cells``, the polygons cut into ranges of about as many cells each for the threads
-    (``parallel.each``), their cells joined in polygon order: (polygon, x, y, covered, certain,
+    """``coverage.polygon_cells`` of polygons x, y, moved (P, n), n < 8, by ``polygon_setup`` (the
+    polygons cut into ranges of about as many each) and ``polygon_cells`` (into ranges of about as
+    many cells each) on the threads (``parallel.each``), their cells joined in polygon order: (polygon, x, y, covered, certain,
     single), each (F,)."""
     x, y, moved = (np.ascontiguousarray(a, np.float64) for a in (x, y, moved))
     count, n = x.shape
     sx, sy = np.empty((count, n), np.int64), np.empty((count, n), np.int64)
     band_x, band_y, error, sign = np.empty((count, n)), np.empty((count, n)), np.empty((count, n)), np.empty(count)
     first_x, first_y, last_x, last_y = (np.empty(count, np.int64) for _ in range(4))
-    polygon_setup(x, y, moved, exact_snapping, bits, width, height, sx, sy, band_x, band_y, error, sign,
-                  first_x, first_y, last_x, last_y)
+    def setup(begin: int, end: int) -> None:        # each range of polygons fills its own rows
+        part = slice(begin, end)
+        polygon_setup(x[part], y[part], moved[part], exact_snapping, bits, width, height, sx[part], sy[part],
+                      band_x[part], band_y[part], error[part], sign[part], first_x[part], first_y[part], last_x[part],
+                      last_y[part])
+
+    each(setup, ranges(count, SETUP_MINIMUM))
     cells = np.cumsum(np.maximum(last_x - first_x + 1, 0) * np.maximum(last_y - first_y + 1, 0))
     total = int(cells[-1]) if count else 0
     # Each range ends at the first polygon past its share of the cells.

@@ -108,7 +108,7 @@ def interpolate_fragments(x: Any, y: Any, z: Any, clip_w: Any, moved: Any, color
                         moved[g, v]
                 area[t] = (tx[t, 1] - tx[t, 0]) * (ty[t, 2] - ty[t, 0]) - (tx[t, 2] - tx[t, 0]) * (ty[t, 1] - ty[t, 0])
                 if bounds:
-                    sign[t] = band_positions(tx[t], ty[t], tm[t], exact_snapping, bits, bx[t], by[t], be[t])
+                    sign[t] = band_positions(tx, ty, tm, t, exact_snapping, bits, bx, by, be)
                     for i in range(3):
                         a, b = (i + 1) % 3, (i + 2) % 3
                         repeated = (tx[t, a] == tx[t, b]) & (ty[t, a] == ty[t, b]) & (be[t, a] == be[t, b])
