@@ -10,19 +10,19 @@ from typing import Any
 import numba
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def minimum(a: Any, b: Any) -> Any:
     """numpy.minimum of two floats of one type: NaN if either is."""
     return a if (a <= b or a != a) else b
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def maximum(a: Any, b: Any) -> Any:
     """numpy.maximum of two floats of one type: NaN if either is."""
     return a if (a >= b or a != a) else b
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def clamp(c: Any) -> Any:
     """numpy.clip(c, 0, 1) of a float64: NaN stays NaN."""
     return minimum(maximum(c, 0.0), 1.0)

@@ -32,13 +32,13 @@ from .coverage import MARGIN_CAP
 from .rounding import FLOAT32_ROUNDOFF
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def window_error(coord: float) -> float:
     """``rounding.window_error``."""
     return 8 * FLOAT32_ROUNDOFF * (abs(coord) + 1.0)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def band_positions(x: Any, y: Any, moved: Any, p: int, exact_snapping: bool, bits: int, band_x: Any, band_y: Any,
                    error: Any) -> float:
     """``coverage.band_vertices`` of the polygon in row p of x, y, moved (P, n): fills row p of
