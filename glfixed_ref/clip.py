@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tiers import numba_imports
-
 # Each plane as (axis, sign): inside where w + sign * coord >= 0, i.e. -w <= coord (sign +1)
 # and coord <= w (sign -1).
 _PLANES = [(axis, sign) for axis in range(3) for sign in (1.0, -1.0)]
@@ -24,13 +22,9 @@ def plane_distances(clip: np.ndarray) -> np.ndarray:
 
 def inside_volume(clip: np.ndarray) -> np.ndarray:
     """(n,) True where a vertex is inside every plane: each of ``plane_distances`` >= 0, taken
-    a column at a time into two scratch arrays (numpy is quicker so than across rows of four);
-    float64 clip coordinates by the numba engine (``vertex_kernel.inside_volume``) where numba
-    imports."""
-    if clip.dtype == np.float64 and numba_imports():
-        from . import vertex_kernel
-
-        return vertex_kernel.inside_volume(clip)
+    a column at a time into two scratch arrays (numpy is quicker so than across rows of four).
+    ``Pipeline.viewport`` runs it with the window coordinates in one pass of the numba engine
+    (``vertex_kernel.viewport``) where numba imports."""
     w = clip[:, 3]
     inside = np.ones(len(clip), bool)
     distance, ahead = np.empty(len(clip)), np.empty(len(clip), bool)

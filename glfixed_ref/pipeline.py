@@ -732,20 +732,20 @@ class Pipeline:
         clip = transformed.clip
         per_pixel = self.per_pixel(vertices, transformed)
         plan = self.plan() if per_pixel is not None else None
-        inside = inside_volume(clip)
+        inside, window, usable = self.viewport(clip)
         # The prediction splits quad strips and polygons as a fan from the first vertex, GL_QUADS
         # as the rasterizer profile says, and clipped ones before it clips them (as Mesa's draw
         # module does).
         quad_from_v1 = batch.mode == enums.GL_QUADS and ctx.framebuffer.rasterizer.quad_from_v1(
             batch.elements, not np.all(inside))
         if feedback:
-            self._feedback_draw(prims, vertices, transformed, per_pixel, inside, plan, quad_from_v1)
+            self._feedback_draw(prims, vertices, transformed, per_pixel, inside, window, usable, plan, quad_from_v1)
             return
         clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
         two_sided = ctx.is_on(enums.GL_LIGHTING) and ctx.light_model.two_side
         faces = None
         if plan is None and prims.kind == "polygon" and prims.indices.shape[1] in (3, 4):
-            faces = self._batch_faces(prims, clip, clip_error, inside, two_sided, quad_from_v1)
+            faces = self._batch_faces(prims, clip, clip_error, window, usable, two_sided, quad_from_v1)
         # Only the colours some primitive reads are lit: a point's or a line's the front's alone
         # (§2.14.1: two-sided lighting is for polygons).
         used = None if faces is None else faces.used(prims, two_sided)
@@ -785,7 +785,8 @@ class Pipeline:
             ctx.framebuffer.undefined(window_xy)
 
     def _feedback_draw(self, prims: Primitives, vertices: Vertices, transformed: Transformed,
-                       per_pixel: np.ndarray | None, inside: np.ndarray, plan: Plan | None, quad_from_v1: bool) -> None:
+                       per_pixel: np.ndarray | None, inside: np.ndarray, window: np.ndarray, usable: np.ndarray,
+                       plan: Plan | None, quad_from_v1: bool) -> None:
         """§5.3: a draw in feedback mode, its primitives in order.  Those that need no clipping
         and whose facing rounding cannot turn (every point, line, triangle and convex quad inside
         the view volume, of finite window coordinates and an area clear of 0) are written
@@ -793,7 +794,7 @@ class Pipeline:
         (§2.14.1, §3.5.1) by masks; the rest one by one (``_primitive``), between them, from the
         vertex rows (``vertex_rows``, made only for them).  vertices: the draw's; transformed:
         their coordinates and normals (``transform``); per_pixel: per-pixel shading's columns (N, ...) or None;
-        inside: (N,) bool."""
+        inside, window, usable: ``viewport``'s."""
         ctx = self.ctx
         # Every vertex is lit (its record names its colours), a point's or a line's front alone
         # (§2.14.1: two-sided lighting is for polygons).
@@ -802,11 +803,9 @@ class Pipeline:
         # The clip coordinates' error: polygons' facing needs it; the rest only in vertex rows.
         clip_error: np.ndarray | None = None
         n = prims.indices.shape[1]
-        window = self.window(clip)                                            # (N, 3)
-        finite = np.isfinite(window[:, 0]) & np.isfinite(window[:, 1]) & np.isfinite(window[:, 2])
         # The candidates: primitives of up to four vertices, each inside the view volume and of
         # finite window coordinates (all of a draw's, commonly: its own arrays, not gathered).
-        candidates = np.flatnonzero((inside & finite)[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
+        candidates = np.flatnonzero(usable[prims.indices].all(axis=1)) if n <= 4 else np.zeros(0, np.int64)
         idx = prims.indices if len(candidates) == len(prims) else prims.indices[candidates]    # (C, n)
         # The vertex whose colours each vertex takes: its own, or under GL_FLAT the provoking one's.
         flat = ctx.shade_model == enums.GL_FLAT
@@ -816,7 +815,7 @@ class Pipeline:
         if prims.kind == "polygon":
             clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
             slack = self._slack(window, self.window_errors(clip, clip_error))
-            facing, ambiguous, _, _ = facings(window, slack, clip, finite, idx, self._counter_clockwise())
+            facing, ambiguous, _, _ = facings(window, slack, clip, usable, idx, self._counter_clockwise())
             together &= ~ambiguous & (clip[idx, 3] > 0).all(axis=1)
             if n == 4:
                 together &= are_convex(gathered(window, idx)[..., :2])
@@ -853,8 +852,8 @@ class Pipeline:
         if start < len(written):
             write(written[start:])
 
-    def _batch_faces(self, prims: Primitives, clip: np.ndarray, clip_error: np.ndarray, inside: np.ndarray,
-                     two_sided: bool, quad_from_v1: bool) -> _BatchFaces:
+    def _batch_faces(self, prims: Primitives, clip: np.ndarray, clip_error: np.ndarray, vertex_window: np.ndarray,
+                     usable: np.ndarray, two_sided: bool, quad_from_v1: bool) -> _BatchFaces:
         """Every triangle or quad of a draw that needs no clipping (§2.12), at once: inside the
         view volume, of finite window coordinates and convex (§2.6.1).  Each is faced and culled
         (§2.14.1, §3.5.1) by masks and, for GL_QUADS split along v1-v3, taken from v1
@@ -862,13 +861,12 @@ class Pipeline:
         either sign (``Facing.ambiguous``) is drawn optionally, and facing the other way bound
         only, where that way draws it; one with fewer than three distinct vertices covers
         nothing.  prims: the draw's P primitives of n = 3 or 4 vertices; clip, clip_error: (N, 4)
-        the vertices' clip coordinates and their error.  The caller takes the rest one by one
+        the vertices' clip coordinates and their error; vertex_window, usable: their window
+        coordinates and whether each is usable (``viewport``).  The caller takes the rest one by one
         (``_primitive``)."""
         ctx = self.ctx
         n = prims.indices.shape[1]
-        vertex_window = self.window(clip)                                # (N, 3), per vertex
         vertex_moved = self.window_errors(clip, clip_error)              # (N,)
-        usable = inside & np.isfinite(vertex_window).all(axis=1)
         front, ambiguous, covers, done = facings(vertex_window, self._slack(vertex_window, vertex_moved), clip, usable,
                                                  prims.indices, self._counter_clockwise())
         if n == 4:
@@ -1229,20 +1227,37 @@ class Pipeline:
             moved = (error[:, :2] + ndc * error[:, 3:4]) / np.abs(clip[:, 3:4]) * (np.array([w, h]) / 2)
         return np.nan_to_num(moved.max(axis=1), nan=np.inf)
 
-    def window(self, clip: np.ndarray) -> np.ndarray:
-        """Clip (n, 4) -> window (n, 3): divide by w, then the viewport and depth range (§2.11.1);
-        float64 clip coordinates by the numba engine (``vertex_kernel.window``) where numba imports."""
-        ctx = self.ctx
-        x, y, w, h = (float(v) for v in ctx.viewport)
-        near, far = ctx.depth_range
+    def viewport(self, clip: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Of a batch's clip coordinates (N, 4): (N,) bool inside the view volume (§2.12,
+        ``clip.inside_volume``), (N, 3) the window coordinates (``window``) and (N,) bool usable,
+        inside and of finite window coordinates; float64 clip coordinates in one pass of the
+        numba engine (``vertex_kernel.viewport``) where numba imports."""
         if clip.dtype == np.float64 and numba_imports():
             from . import vertex_kernel
 
-            return vertex_kernel.window(clip, x, y, w / 2, h / 2, (far - near) / 2, (near + far) / 2)
+            return vertex_kernel.viewport(clip, *self._window_transform())
+        inside, window = inside_volume(clip), self.window(clip)
+        return inside, window, inside & np.isfinite(window).all(axis=1)
+
+    def _window_transform(self) -> tuple[float, float, float, float, float, float]:
+        """The viewport's x, y and half width and height, the depth range's half width and
+        middle (§2.11.1)."""
+        x, y, w, h = (float(v) for v in self.ctx.viewport)
+        near, far = self.ctx.depth_range
+        return x, y, w / 2, h / 2, (far - near) / 2, (near + far) / 2
+
+    def window(self, clip: np.ndarray) -> np.ndarray:
+        """Clip (n, 4) -> window (n, 3): divide by w, then the viewport and depth range (§2.11.1);
+        float64 clip coordinates by the numba engine (``vertex_kernel.window``) where numba imports."""
+        x, y, half_width, half_height, half_depth, middle = self._window_transform()
+        if clip.dtype == np.float64 and numba_imports():
+            from . import vertex_kernel
+
+            return vertex_kernel.window(clip, x, y, half_width, half_height, half_depth, middle)
         window = np.empty((len(clip), 3))
         clip_w = clip[:, 3]
         with np.errstate(divide="ignore", invalid="ignore"):     # a column at a time: quicker in numpy
-            window[:, 0] = (clip[:, 0] / clip_w + 1) * (w / 2) + x
-            window[:, 1] = (clip[:, 1] / clip_w + 1) * (h / 2) + y
-            window[:, 2] = clip[:, 2] / clip_w * ((far - near) / 2) + (near + far) / 2
+            window[:, 0] = (clip[:, 0] / clip_w + 1) * half_width + x
+            window[:, 1] = (clip[:, 1] / clip_w + 1) * half_height + y
+            window[:, 2] = clip[:, 2] / clip_w * half_depth + middle
         return window

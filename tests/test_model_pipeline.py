@@ -1107,30 +1107,28 @@ EDGE_CLIPS = np.array([[0.5, -0.5, 0.25, 1.0], [1.0, -1.0, 1.0, 1.0], [1.0000001
 
 
 def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The numba engine of the view-volume test and the window coordinates (``vertex_kernel``)
-    gives, bitwise, what the numpy passes give, whole or cut into ranges: random clip coordinates,
-    in and out of the volume, and the edge cases, under a viewport and depth range that are not
-    the defaults."""
+    """The numba engine of the view-volume test and the window coordinates (``vertex_kernel``:
+    ``Pipeline.viewport``'s one pass, and ``Pipeline.window``) gives, bitwise, what the numpy
+    passes give, whole or cut into ranges: random clip coordinates, in and out of the volume, and
+    the edge cases, under a viewport and depth range that are not the defaults."""
     pytest.importorskip("numba")
-    from glfixed_ref import clip as clip_module
-    from glfixed_ref import pipeline
+    from glfixed_ref import pipeline, vertex_kernel
 
     rng = np.random.default_rng(16)
     clip = np.vstack([rng.normal(scale=1.5, size=(500, 4)), EDGE_CLIPS])
     ctx = Context(40, 30)
     ctx.glViewport(3, -5, 37, 21)
     ctx.glDepthRange(0.25, 0.9)
-    kernel = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
-    from glfixed_ref import vertex_kernel
+    kernel = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
     monkeypatch.setattr(vertex_kernel, "ROWS_MINIMUM", 7)        # cut into every thread's range
-    cut = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
-    monkeypatch.setattr(clip_module, "numba_imports", lambda: False)
+    cut = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
     monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
-    numpy_answer = clip_module.inside_volume(clip), ctx.pipeline.window(clip)
+    numpy_answer = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
     for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
         assert got.dtype == expected.dtype and got.shape == expected.shape
         assert np.array_equal(got.view(np.uint8), expected.view(np.uint8))
-    assert 0 < np.count_nonzero(kernel[0]) < len(clip)
+    inside, _, usable, _ = kernel
+    assert 0 < np.count_nonzero(usable) < np.count_nonzero(inside) < len(clip)
 
 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
@@ -1144,7 +1142,6 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
     kernels whole and cut into ranges."""
     pytest.importorskip("numba")
     from conformance import frames
-    from glfixed_ref import clip as clip_module
     from glfixed_ref import feedback as feedback_module
     from glfixed_ref import pipeline
 
@@ -1174,7 +1171,7 @@ def test_the_feedback_kernel_writes_what_numpy_writes(kind: int, precision: str,
     monkeypatch.setattr(feedback_kernel, "PRIMITIVES_MINIMUM", 5)     # cut into every thread's range
     monkeypatch.setattr(vertex_kernel, "ROWS_MINIMUM", 7)
     kernel += [run(size) for size in (1 << 14, 301)]
-    for module in (clip_module, pipeline, feedback_module):
+    for module in (pipeline, feedback_module):
         monkeypatch.setattr(module, "numba_imports", lambda: False)
     for (buffer, count, records), (numpy_buffer, numpy_count, numpy_records) in zip(kernel, [run(1 << 14), run(301)] * 2):
         assert count == numpy_count and np.array_equal(buffer.view(np.uint32), numpy_buffer.view(np.uint32))
