@@ -161,16 +161,21 @@ def normal_matrix(modelview: np.ndarray) -> np.ndarray:
 
 
 def normal_rows(normals: np.ndarray, inverse_t: np.ndarray, normalize: bool, rescale: bool, out: np.ndarray) -> None:
-    """Object normals (n, 3) -> their eye normals (§2.11.3) into out (n, 3); inverse_t: the
-    modelview's ``normal_matrix``; a block of ``blocks`` (never one row of more).
-
-    n' = N @ n; with GL_RESCALE_NORMAL, n' *= f with f = 1 / sqrt(m31^2 + m32^2 + m33^2), the
-    m3j being the third row of the inverse of the upper-left 3x3 (that is, the length of the
-    transformed (0, 0, 1)); with GL_NORMALIZE, n' /= |n'|.  A zero normal under GL_NORMALIZE
-    gives NaN: the spec leaves it undefined.
-    """
+    """Object normals (n, 3) -> their eye normals (§2.11.3) into out (n, 3): the product
+    n' = N @ n (inverse_t: the modelview's ``normal_matrix``; a block of ``blocks``, never one row
+    of more), then ``normal_scaling``."""
     with np.errstate(all="ignore"):      # NaN and Inf are undefined, not errors (on any thread)
         np.matmul(normals, inverse_t.T, out=out)
+    normal_scaling(out, inverse_t, normalize, rescale)
+
+
+def normal_scaling(out: np.ndarray, inverse_t: np.ndarray, normalize: bool, rescale: bool) -> None:
+    """The eye normals' scaling (§2.11.3), in place on their product n' = N @ n, out (n, 3): with
+    GL_RESCALE_NORMAL, n' *= f with f = 1 / sqrt(m31^2 + m32^2 + m33^2), the m3j being the third
+    row of the inverse of the upper-left 3x3 (that is, the length of the transformed (0, 0, 1));
+    with GL_NORMALIZE, n' /= |n'|.  A zero normal under GL_NORMALIZE gives NaN: the spec leaves it
+    undefined.  Each row on its own, so a block's rows are the whole's."""
+    with np.errstate(all="ignore"):
         if rescale and not normalize:
             third_row = inverse_t[:, 2]          # the third row of the inverse, i.e. N's third column
             out /= np.sqrt(np.dot(third_row, third_row))

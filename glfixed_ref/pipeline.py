@@ -479,6 +479,14 @@ def clip_errors(positions: np.ndarray, modelview: np.ndarray, projection: np.nda
     return CLIP_ROUNDINGS * FLOAT32_ROUNDOFF * np.nan_to_num(magnitude, nan=np.inf)
 
 
+def _kernel_takes(positions: np.ndarray) -> bool:
+    """Whether ``Pipeline.transform`` takes the numba engine's products for ``positions``: rows
+    numpy hands to BLAS, on a machine whose BLAS the kernel matches (``transform_kernel``)."""
+    from . import transform_kernel
+
+    return transform_kernel.takes(positions) and transform_kernel.matches_blas()
+
+
 def _unspecified(lit: Lit, rows: np.ndarray) -> Lit:
     """``lit`` with the vertices ``rows`` ((N,) bool) REASON_UNDEFINED, their colours' bounds [0, 1]."""
     if not rows.any():
@@ -623,17 +631,32 @@ class Pipeline:
 
     def transform(self, vertices: Vertices) -> Transformed:
         """A batch's vertices through the vertex stage's products (§2.10; §2.11.3's eye normals
-        with lighting on), a block of rows at a time (``matrix.in_blocks``): each block's three
-        products while its rows are in the caches, where each product of the whole batch went
-        through memory (10^5 vertices: 1.4 ms instead of 3.1 on two cores).  Each row is bit for
-        bit the whole product's (``matrix.blocks``)."""
+        with lighting on).  Where numba imports and its products are numpy's on this machine
+        (``transform_kernel.matches_blas``), in one pass of the numba engine over the vertices;
+        else a block of rows at a time (``matrix.in_blocks``), each block's three products while
+        its rows are in the caches.  Each row is bit for bit the whole product's
+        (``matrix.blocks``)."""
         ctx = self.ctx
         positions, modelview, projection = vertices.positions, ctx.modelview, ctx.projection
-        dtype = np.result_type(positions, modelview)
-        eye, clip = np.empty((len(positions), 4), dtype), np.empty((len(positions), 4), dtype)
-        normals = np.empty((len(positions), 3)) if ctx.is_on(enums.GL_LIGHTING) else None
+        lighting = ctx.is_on(enums.GL_LIGHTING)
         inverse_t = mx.normal_matrix(modelview)
         normalize, rescale = ctx.is_on(enums.GL_NORMALIZE), ctx.is_on(enums.GL_RESCALE_NORMAL)
+        if numba_imports() and _kernel_takes(positions):
+            from . import transform_kernel
+
+            given = vertices.normals if lighting and transform_kernel.takes(vertices.normals) else None
+            eye, clip, normals = transform_kernel.transform(positions, modelview, projection, given, inverse_t)
+            if normals is not None:
+                mx.normal_scaling(normals, inverse_t, normalize, rescale)
+            elif lighting:       # normals numpy multiplies in a loop of its own (a broadcast view)
+                products = np.empty((len(positions), 3))
+                mx.in_blocks(lambda start, end: mx.normal_rows(vertices.normals[start:end], inverse_t, normalize,
+                                                               rescale, products[start:end]), len(positions))
+                normals = products
+            return Transformed(eye, clip, normals)
+        dtype = np.result_type(positions, modelview)
+        eye, clip = np.empty((len(positions), 4), dtype), np.empty((len(positions), 4), dtype)
+        normals = np.empty((len(positions), 3)) if lighting else None
 
         def block(start: int, end: int) -> None:
             rows = slice(start, end)

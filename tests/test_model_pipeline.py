@@ -1209,3 +1209,59 @@ def test_products_a_block_of_rows_at_a_time_are_the_whole_product() -> None:
             for start, end in matrix.blocks(count):
                 matrix.normal_rows(normals[start:end], inverse_t, normalize, rescale, got[start:end])
             assert np.array_equal(got.view(np.uint64), whole.view(np.uint64))
+
+
+def test_the_transform_kernel_is_numpys_products(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``Pipeline.transform`` by the numba engine (``transform_kernel``) gives, bitwise, the eye and
+    clip coordinates and eye normals numpy's products give (``matrix.in_blocks``), with and
+    without GL_NORMALIZE and GL_RESCALE_NORMAL, for rows over the whole range of exponents with
+    zeros of both signs, subnormals, infinities and NaN, whole and cut into ranges, and for a
+    normal broadcast to every vertex (which numpy multiplies in a loop of its own); and
+    ``matches_blas`` says no for products summed in another order."""
+    pytest.importorskip("numba")
+    from glfixed_ref import pipeline, transform_kernel
+    from glfixed_ref.pipeline import Vertices
+
+    assert transform_kernel.matches_blas(), "this machine's BLAS sums as the module docstring says"
+    rng = np.random.default_rng(2)
+    count = 3000
+    positions = rng.normal(size=(count, 4)) * 10.0 ** rng.integers(-200, 200, size=(count, 4))
+    normals = rng.normal(size=(count, 3)) * 10.0 ** rng.integers(-200, 200, size=(count, 3))
+    special = np.array([0.0, -0.0, 5e-324, -1e-310, np.inf, -np.inf, np.nan])
+    for rows in (positions, normals):
+        chosen = rng.random(rows.shape) < 0.05
+        rows[chosen] = rng.choice(special, size=int(chosen.sum()))
+        rows[:500] = rng.choice(special[:4], size=(500, rows.shape[1]))      # products round to zeros of either sign
+    ctx = Context(8, 8)
+    ctx.glMatrixMode(gl.GL_MODELVIEW)
+    ctx.glLoadMatrixd(rng.normal(size=16))
+    ctx.glMatrixMode(gl.GL_PROJECTION)
+    ctx.glLoadMatrixd(rng.normal(size=16))
+    ctx.glEnable(gl.GL_LIGHTING)
+
+    def answers() -> list[np.ndarray]:
+        out = []
+        for given in (normals, np.broadcast_to(normals[0], normals.shape)):
+            vertices = Vertices(positions, given, np.zeros((count, 4)), None, None, np.zeros(count, np.int64))  # type: ignore[arg-type]
+            for switches in ((), (gl.GL_NORMALIZE,), (gl.GL_RESCALE_NORMAL,)):
+                for cap in switches:
+                    ctx.glEnable(cap)
+                t = ctx.pipeline.transform(vertices)
+                assert t.normals is not None
+                out += [t.eye, t.clip, t.normals]
+                for cap in switches:
+                    ctx.glDisable(cap)
+        return out
+
+    kernel = answers()
+    monkeypatch.setattr(transform_kernel, "ROWS_MINIMUM", 7)        # cut into every thread's range
+    cut = answers()
+    monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
+    numpy_answer = answers()
+    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
+        assert np.array_equal(got.view(np.uint64), expected.view(np.uint64))
+
+    def another_order(rows: np.ndarray, matrix: np.ndarray, out: np.ndarray) -> None:
+        out[...] = np.einsum("ij,kj->ki", matrix, rows)      # no fused multiply-adds
+    monkeypatch.setattr(transform_kernel, "_products", another_order)
+    assert not transform_kernel.matches_blas.__wrapped__()
