@@ -1113,12 +1113,13 @@ class Context:
         if int(mode) not in PRIMITIVE_MODES:
             raise invalid_enum(function, "mode", mode)
         arrays = self._enabled_arrays()
+        lowest, highest = (int(indices.min()), int(indices.max())) if indices.size and arrays else (0, -1)
         for array in arrays.values():
-            if indices.size and int(indices.max()) >= array.count():
-                raise invalid_value(function, f"index {int(indices.max())} past the end of an array "
+            if highest >= array.count():
+                raise invalid_value(function, f"index {highest} past the end of an array "
                                               f"of {array.count()} elements (GL would read out of bounds)")
-            if indices.size and int(indices.min()) < 0:
-                raise invalid_value(function, f"index {int(indices.min())} before the start of an array "
+            if lowest < 0:
+                raise invalid_value(function, f"index {lowest} before the start of an array "
                                               "(GL would read out of bounds)")
         batch = Batch(int(mode), elements=elements)
         if len(indices) and enums.GL_VERTEX_ARRAY in arrays:

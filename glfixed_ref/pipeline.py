@@ -844,8 +844,12 @@ class Pipeline:
                 together &= are_convex(gathered(window, idx)[..., :2])
             use_back = (back is not None) & ~facing
             drawn = ~self._culled(facing)
-        done = np.zeros(len(prims), bool)
-        done[candidates[together]] = True
+        if len(candidates) == len(prims) and together.all():
+            rest = np.zeros(0, np.int64)          # every primitive written together (commonly)
+        else:
+            done = np.zeros(len(prims), bool)
+            done[candidates[together]] = True
+            rest = np.flatnonzero(~done)          # the primitives that go one by one
         written = np.flatnonzero(together & drawn)            # into the candidates, in draw order
         two_sided = prims.kind == "polygon" and back is not None
         reset = prims.reset[candidates] if prims.kind == "line" else None
@@ -861,7 +865,6 @@ class Pipeline:
             self.feedback_sources.append(records)
 
         start = 0
-        rest = np.flatnonzero(~done)
         if len(rest):
             if clip_error is None:
                 clip_error = clip_errors(vertices.positions, ctx.modelview, ctx.projection)
