@@ -487,10 +487,15 @@ def _kernel_takes(positions: np.ndarray) -> bool:
     return transform_kernel.takes(positions) and transform_kernel.matches_blas()
 
 
-def _unspecified(lit: Lit, rows: np.ndarray) -> Lit:
-    """``lit`` with the vertices ``rows`` ((N,) bool) REASON_UNDEFINED, their colours' bounds [0, 1]."""
-    if not rows.any():
+def _unspecified(lit: Lit, unspecified: np.ndarray, bits: int) -> Lit:
+    """``lit`` with the vertices whose ``unspecified`` (N,) UNSPECIFIED_* bits include any of
+    ``bits`` REASON_UNDEFINED, their colours' bounds [0, 1].  The same bits at every vertex (a
+    broadcast view, ``Context._vertices``) are read once."""
+    one_value = len(unspecified) > 0 and unspecified.strides[0] == 0
+    flagged = ((unspecified[:1] if one_value else unspecified) & bits) != 0
+    if not flagged.any():
         return lit
+    rows = np.broadcast_to(flagged, unspecified.shape) if one_value else flagged
     def opened(bound: np.ndarray, value: float) -> np.ndarray:
         return np.where(rows[:, None], value, bound)
     return replace(lit, primary_lo=opened(lit.primary_lo, 0.0), primary_hi=opened(lit.primary_hi, 1.0),
@@ -682,7 +687,7 @@ class Pipeline:
             color = np.clip(colors, 0.0, 1.0)
             zero = np.zeros_like(color)
             unlit = Lit(color, zero, color, color, zero, zero, np.zeros(len(color), np.uint8))
-            return _unspecified(unlit, (unspecified & UNSPECIFIED_COLOR) != 0), None
+            return _unspecified(unlit, unspecified, UNSPECIFIED_COLOR), None
         eye, normals = transformed.eye, transformed.normals
         assert normals is not None      # computed with lighting on
         plan = self.plan()
@@ -709,8 +714,8 @@ class Pipeline:
         tracked = ctx.color_material.faces() if ctx.is_on(enums.GL_COLOR_MATERIAL) else ()
         def reaching(face: int) -> int:
             return UNSPECIFIED_NORMAL | (UNSPECIFIED_COLOR if face in tracked else 0)
-        front = _unspecified(front, (unspecified & reaching(0)) != 0)
-        back = None if back is None else _unspecified(back, (unspecified & reaching(1)) != 0)
+        front = _unspecified(front, unspecified, reaching(0))
+        back = None if back is None else _unspecified(back, unspecified, reaching(1))
         return front, back
 
     def plan(self) -> Plan:
