@@ -57,7 +57,7 @@ from .state import (
     check_light,
     integer_to_float,
 )
-from .tiers import Tier, tier_of
+from .tiers import Tier, numba_imports, tier_of
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -1073,15 +1073,20 @@ class Context:
         (``_vertices``).  ``indices`` may be a slice (glDrawArrays's consecutive elements, read
         without gathering).  GL_VERTEX_ARRAY is enabled."""
         arrays = self._enabled_arrays()
-        vertex = arrays[enums.GL_VERTEX_ARRAY]
+        vertex, normal = arrays[enums.GL_VERTEX_ARRAY], arrays.get(enums.GL_NORMAL_ARRAY)
         coordinates = vertex.rows()[indices]
-        positions = np.empty((len(coordinates), 4))
-        for axis in range(4):               # a column at a time: quicker in numpy
-            positions[:, axis] = coordinates[:, axis] if axis < vertex.size else (0.0, 0.0, 0.0, 1.0)[axis]
         normals = colors = None
-        if enums.GL_NORMAL_ARRAY in arrays:
-            normal = arrays[enums.GL_NORMAL_ARRAY]
-            normals = _normalized(normal.rows()[indices], normal.gl_type)
+        floats = (enums.GL_FLOAT, enums.GL_DOUBLE)
+        if numba_imports() and vertex.gl_type in floats and (normal is None or normal.gl_type in floats):
+            from . import array_kernel  # GLfloat and GLdouble values as they are, in one pass
+
+            positions, normals = array_kernel.read(coordinates, None if normal is None else normal.rows()[indices])
+        else:
+            positions = np.empty((len(coordinates), 4))
+            for axis in range(4):               # a column at a time: quicker in numpy
+                positions[:, axis] = coordinates[:, axis] if axis < vertex.size else (0.0, 0.0, 0.0, 1.0)[axis]
+            if normal is not None:
+                normals = _normalized(normal.rows()[indices], normal.gl_type)
         if enums.GL_COLOR_ARRAY in arrays:
             color = arrays[enums.GL_COLOR_ARRAY]
             colors = np.ones((len(coordinates), 4))

@@ -1265,3 +1265,47 @@ def test_the_transform_kernel_is_numpys_products(monkeypatch: pytest.MonkeyPatch
         out[...] = np.einsum("ij,kj->ki", matrix, rows)      # no fused multiply-adds
     monkeypatch.setattr(transform_kernel, "_products", another_order)
     assert not transform_kernel.matches_blas.__wrapped__()
+
+
+@pytest.mark.parametrize("gl_type", [gl.GL_FLOAT, gl.GL_DOUBLE])
+def test_the_array_kernel_reads_what_numpy_reads(gl_type: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The numba engine of a draw's reading of float client arrays (``array_kernel``) gives,
+    bitwise, the positions and normals numpy's columns give: 2, 3 and 4 coordinates, packed and
+    strided arrays, glDrawArrays from an offset and glDrawElements, infinities and NaN among the
+    values, whole and cut into ranges."""
+    pytest.importorskip("numba")
+    from glfixed_ref import array_kernel, context
+
+    rng = np.random.default_rng(9)
+    dtype = np.float32 if gl_type == gl.GL_FLOAT else np.float64
+    data = rng.normal(size=(40, 6)).astype(dtype) * 1e3
+    data[3, 1], data[7, 0], data[9, 2] = np.nan, np.inf, -0.0
+    captured: list[tuple[np.ndarray, np.ndarray]] = []
+
+    def reads() -> list[np.ndarray]:
+        out = []
+        for size in (2, 3, 4):
+            for stride in (0, 6 * data.itemsize):
+                ctx = Context(4, 4)
+                ctx.pipeline.run = lambda batch: captured.append((batch.vertices().positions, batch.vertices().normals))  # type: ignore[method-assign]
+                ctx.glEnableClientState(gl.GL_VERTEX_ARRAY)
+                ctx.glEnableClientState(gl.GL_NORMAL_ARRAY)
+                ctx.glVertexPointer(size, gl_type, stride, data if stride else np.ascontiguousarray(data[:, :size]))
+                ctx.glNormalPointer(gl_type, stride, data.reshape(-1)[3:] if stride else np.ascontiguousarray(data[:, 3:]))
+                assert ctx.glGetError() == gl.GL_NO_ERROR
+                ctx.glDrawArrays(gl.GL_POINTS, 5, 30)
+                ctx.glDrawElements(gl.GL_POINTS, 6, gl.GL_UNSIGNED_INT, [9, 3, 3, 0, 7, 38])
+                assert ctx.glGetError() == gl.GL_NO_ERROR
+                out += [array for pair in captured for array in pair]
+                captured.clear()
+        return out
+
+    kernel = reads()
+    monkeypatch.setattr(array_kernel, "ROWS_MINIMUM", 4)        # cut into every thread's range
+    cut = reads()
+    monkeypatch.setattr(context, "numba_imports", lambda: False)
+    numpy_answer = reads()
+    assert len(kernel) == len(numpy_answer) == 24
+    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
+        assert got.dtype == expected.dtype == np.float64 and got.shape == expected.shape
+        assert np.array_equal(got.view(np.uint64), expected.view(np.uint64))
