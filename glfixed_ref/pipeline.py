@@ -479,14 +479,6 @@ def clip_errors(positions: np.ndarray, modelview: np.ndarray, projection: np.nda
     return CLIP_ROUNDINGS * FLOAT32_ROUNDOFF * np.nan_to_num(magnitude, nan=np.inf)
 
 
-def _kernel_takes(positions: np.ndarray) -> bool:
-    """Whether ``Pipeline.transform`` takes the numba engine's products for ``positions``: rows
-    numpy hands to BLAS, on a machine whose BLAS the kernel matches (``transform_kernel``)."""
-    from . import transform_kernel
-
-    return transform_kernel.takes(positions) and transform_kernel.matches_blas()
-
-
 def _unspecified(lit: Lit, unspecified: np.ndarray, bits: int) -> Lit:
     """``lit`` with the vertices whose ``unspecified`` (N,) UNSPECIFIED_* bits include any of
     ``bits`` REASON_UNDEFINED, their colours' bounds [0, 1].  The same bits at every vertex (a
@@ -646,33 +638,35 @@ class Pipeline:
         lighting = ctx.is_on(enums.GL_LIGHTING)
         inverse_t = mx.normal_matrix(modelview)
         normalize, rescale = ctx.is_on(enums.GL_NORMALIZE), ctx.is_on(enums.GL_RESCALE_NORMAL)
-        if numba_imports() and _kernel_takes(positions):
+        kernel = False
+        if numba_imports():
             from . import transform_kernel
 
+            kernel = transform_kernel.takes(positions)
+        if kernel:
             given = vertices.normals if lighting and transform_kernel.takes(vertices.normals) else None
             eye, clip, normals = transform_kernel.transform(positions, modelview, projection, given, inverse_t)
             if normals is not None:
                 mx.normal_scaling(normals, inverse_t, normalize, rescale)
-            elif lighting:       # normals numpy multiplies in a loop of its own (a broadcast view)
-                products = np.empty((len(positions), 3))
-                mx.in_blocks(lambda start, end: mx.normal_rows(vertices.normals[start:end], inverse_t, normalize,
-                                                               rescale, products[start:end]), len(positions))
-                normals = products
-            return Transformed(eye, clip, normals)
-        dtype = np.result_type(positions, modelview)
-        eye, clip = np.empty((len(positions), 4), dtype), np.empty((len(positions), 4), dtype)
-        normals = np.empty((len(positions), 3)) if lighting else None
+        else:
+            dtype = np.result_type(positions, modelview)
+            eye, clip, normals = np.empty((len(positions), 4), dtype), np.empty((len(positions), 4), dtype), None
+        # What the kernel did not multiply, numpy does: all of it, or normals it multiplies in a
+        # loop of its own (a broadcast view).
+        products = np.empty((len(positions), 3)) if lighting and normals is None else None
 
         def block(start: int, end: int) -> None:
             rows = slice(start, end)
-            with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
-                np.matmul(positions[rows], modelview.T, out=eye[rows])
-                np.matmul(eye[rows], projection.T, out=clip[rows])
-            if normals is not None:
-                mx.normal_rows(vertices.normals[rows], inverse_t, normalize, rescale, normals[rows])
+            if not kernel:
+                with np.errstate(all="ignore"):       # NaN and Inf inputs are undefined, not errors
+                    np.matmul(positions[rows], modelview.T, out=eye[rows])
+                    np.matmul(eye[rows], projection.T, out=clip[rows])
+            if products is not None:
+                mx.normal_rows(vertices.normals[rows], inverse_t, normalize, rescale, products[rows])
 
-        mx.in_blocks(block, len(positions))
-        return Transformed(eye, clip, normals)
+        if not kernel or products is not None:
+            mx.in_blocks(block, len(positions))
+        return Transformed(eye, clip, normals if products is None else products)
 
     def lit(self, vertices: Vertices, transformed: Transformed, bounds: bool | None = None,
             used: tuple[np.ndarray, np.ndarray] | None = None, front_only: bool = False) -> tuple[Lit, Lit | None]:

@@ -103,10 +103,10 @@ def _products(rows: Any, matrix: Any, out: Any) -> None:
 
 
 def takes(rows: np.ndarray | None) -> bool:
-    """Whether numpy hands ``rows`` to BLAS, so that the kernel's product is its own: two
-    float64 rows or more, C-contiguous (``matches_blas`` says whether it is, on this machine)."""
+    """Whether the kernel's product of ``rows`` is numpy's: rows numpy hands to BLAS (two float64
+    rows or more, C-contiguous), on a machine whose BLAS the kernel matches (``matches_blas``)."""
     return rows is not None and rows.dtype == np.float64 and rows.ndim == 2 and len(rows) >= 2 \
-        and rows.flags.c_contiguous
+        and rows.flags.c_contiguous and matches_blas()
 
 
 def transform(positions: np.ndarray, modelview: np.ndarray, projection: np.ndarray, normals: np.ndarray | None,

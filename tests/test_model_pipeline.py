@@ -1106,6 +1106,23 @@ EDGE_CLIPS = np.array([[0.5, -0.5, 0.25, 1.0], [1.0, -1.0, 1.0, 1.0], [1.0000001
                        [1e300, -1e300, 1e-308, 2.0]])
 
 
+def _engines_agree(answers: Callable[[], list[np.ndarray]], monkeypatch: pytest.MonkeyPatch, kernel_module: object,
+                   minimum: int, engine_module: object) -> list[np.ndarray]:
+    """Asserts the numba engine's ``answers()``, whole and with ``kernel_module.ROWS_MINIMUM`` set
+    to ``minimum`` (cut into every thread's range), each bitwise the numpy engine's
+    (``engine_module.numba_imports`` False); returns the numba engine's whole answers."""
+    kernel = answers()
+    monkeypatch.setattr(kernel_module, "ROWS_MINIMUM", minimum)
+    cut = answers()
+    monkeypatch.setattr(engine_module, "numba_imports", lambda: False)
+    numpy_answer = answers()
+    assert len(kernel) == len(cut) == len(numpy_answer)
+    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
+        assert got.dtype == expected.dtype and got.shape == expected.shape
+        assert np.array_equal(got.view(np.uint8), expected.view(np.uint8))
+    return kernel
+
+
 def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch) -> None:
     """The numba engine of the view-volume test and the window coordinates (``vertex_kernel``:
     ``Pipeline.viewport``'s one pass, and ``Pipeline.window``) gives, bitwise, what the numpy
@@ -1119,14 +1136,8 @@ def test_the_vertex_kernels_are_the_numpy_passes(monkeypatch: pytest.MonkeyPatch
     ctx = Context(40, 30)
     ctx.glViewport(3, -5, 37, 21)
     ctx.glDepthRange(0.25, 0.9)
-    kernel = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
-    monkeypatch.setattr(vertex_kernel, "ROWS_MINIMUM", 7)        # cut into every thread's range
-    cut = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
-    monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
-    numpy_answer = (*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip))
-    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
-        assert got.dtype == expected.dtype and got.shape == expected.shape
-        assert np.array_equal(got.view(np.uint8), expected.view(np.uint8))
+    kernel = _engines_agree(lambda: [*ctx.pipeline.viewport(clip), ctx.pipeline.window(clip)], monkeypatch,
+                            vertex_kernel, 7, pipeline)
     inside, _, usable, _ = kernel
     assert 0 < np.count_nonzero(usable) < np.count_nonzero(inside) < len(clip)
 
@@ -1253,13 +1264,7 @@ def test_the_transform_kernel_is_numpys_products(monkeypatch: pytest.MonkeyPatch
                     ctx.glDisable(cap)
         return out
 
-    kernel = answers()
-    monkeypatch.setattr(transform_kernel, "ROWS_MINIMUM", 7)        # cut into every thread's range
-    cut = answers()
-    monkeypatch.setattr(pipeline, "numba_imports", lambda: False)
-    numpy_answer = answers()
-    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
-        assert np.array_equal(got.view(np.uint64), expected.view(np.uint64))
+    _engines_agree(answers, monkeypatch, transform_kernel, 7, pipeline)
 
     def another_order(rows: np.ndarray, matrix: np.ndarray, out: np.ndarray) -> None:
         out[...] = np.einsum("ij,kj->ki", matrix, rows)      # no fused multiply-adds
@@ -1300,12 +1305,5 @@ def test_the_array_kernel_reads_what_numpy_reads(gl_type: int, monkeypatch: pyte
                 captured.clear()
         return out
 
-    kernel = reads()
-    monkeypatch.setattr(array_kernel, "ROWS_MINIMUM", 4)        # cut into every thread's range
-    cut = reads()
-    monkeypatch.setattr(context, "numba_imports", lambda: False)
-    numpy_answer = reads()
-    assert len(kernel) == len(numpy_answer) == 24
-    for got, expected in [*zip(kernel, numpy_answer), *zip(cut, numpy_answer)]:
-        assert got.dtype == expected.dtype == np.float64 and got.shape == expected.shape
-        assert np.array_equal(got.view(np.uint64), expected.view(np.uint64))
+    kernel = _engines_agree(reads, monkeypatch, array_kernel, 4, context)
+    assert len(kernel) == 24 and all(array.dtype == np.float64 for array in kernel)
